@@ -1,0 +1,17 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace semloc::cli {
+
+// Each subcommand file registers its subcommand; the callback it installs does the work and
+// throws semloc::InputError / OptionError on bad input (main maps them to exit code 2).
+void registerVersion(CLI::App& app);
+void registerRelpose(CLI::App& app);
+
+// A progress reporter that draws "label done/total" on a terminal (stderr) and is silent
+// when stderr is not a terminal.
+std::function<void(size_t, size_t)> terminalProgress(const std::string& label);
+
+}  // namespace semloc::cli

@@ -1,0 +1,50 @@
+// semloc command-line tool: parses options and calls the library.
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "commands.h"
+#include "semloc/util/error.h"
+
+namespace semloc::cli {
+
+std::function<void(size_t, size_t)> terminalProgress(const std::string& label) {
+  if (!isatty(fileno(stderr))) return {};
+  return [label](size_t done, size_t total) {
+    std::fprintf(stderr, "\r%s %zu/%zu", label.c_str(), done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  };
+}
+
+}  // namespace semloc::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{"semloc: semantic masking for robust visual localization in changing scenes"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "Show help for all subcommands");
+  semloc::cli::registerVersion(app);
+  semloc::cli::registerRelpose(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  } catch (const semloc::InputError& e) {
+    std::cerr << "semloc: error: " << e.what() << "\n";
+    return 2;
+  } catch (const semloc::OptionError& e) {
+    std::cerr << "semloc: invalid option: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "semloc: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,33 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace semloc {
+
+struct RelativePoseOptions {
+  double threshold_px = 1.0;     // RANSAC threshold in pixels (divided by the mean focal length)
+  double confidence = 0.99999;   // as the SuperGlue evaluation
+  int max_iterations = 10000;
+  int min_matches = 5;           // fewer: no estimate
+
+  void Check() const;
+};
+
+struct RelativePoseResult {
+  bool success = false;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // x1 = R x0 + t (camera 0 -> camera 1)
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();      // unit norm
+  Eigen::Matrix3d E = Eigen::Matrix3d::Zero();
+  std::vector<char> inliers;  // per correspondence
+  int num_inliers = 0;
+};
+
+// Five-point essential matrix (Nister) in RANSAC on normalised undistorted coordinates, then
+// the cheirality check to pick R, t. x0[i] <-> x1[i]. Deterministic (OpenCV's RANSAC has a
+// fixed seed).
+RelativePoseResult estimateRelativePose(const std::vector<Eigen::Vector2d>& x0,
+                                        const std::vector<Eigen::Vector2d>& x1, double mean_focal,
+                                        const RelativePoseOptions& options);
+
+}  // namespace semloc

@@ -1,0 +1,53 @@
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+namespace semloc {
+
+// What an extractor returns: keypoints (OpenCV convention), one descriptor row per keypoint,
+// and the norm to match them with (cv::NORM_L2 for float, cv::NORM_HAMMING for binary).
+struct Features {
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat descriptors;
+  int norm = cv::NORM_L2;
+
+  size_t size() const { return keypoints.size(); }
+  bool binary() const { return norm == cv::NORM_HAMMING || norm == cv::NORM_HAMMING2; }
+};
+
+// Settings of a feature extractor. Every field has a default; `name` selects the algorithm.
+struct ExtractorOptions {
+  std::string name = "sift";  // sift | orb | akaze (and surf when built in)
+  int max_features = 0;        // sift/orb: keep the N best (0 = all for sift, 5000 for orb)
+  double threshold = -1;       // algorithm's own detector threshold; < 0 = its default
+  bool upright = false;        // no orientation (where the algorithm supports it)
+  bool extended = false;       // 128-D descriptor (surf)
+  int dynamic_min = 0;         // dynamic threshold: keep the count in [min, max] (0 = off)
+  int dynamic_max = 0;
+
+  void Check() const;  // throws OptionError
+  nlohmann::json toJson() const;
+  static ExtractorOptions fromJson(const nlohmann::json& j);
+};
+
+// A feature extractor. Implementations are stateless after construction unless documented, so
+// one instance serves many threads.
+class FeatureExtractor {
+ public:
+  virtual ~FeatureExtractor() = default;
+  // Detects keypoints inside `mask` (CV_8U, non-zero = allowed; empty = whole image) of an
+  // 8-bit grayscale image, and describes them.
+  virtual Features extract(const cv::Mat& gray, const cv::Mat& mask = cv::Mat()) const = 0;
+  virtual const ExtractorOptions& options() const = 0;
+};
+
+// Creates the extractor named by options.name; throws OptionError for an unknown name.
+std::unique_ptr<FeatureExtractor> createExtractor(const ExtractorOptions& options);
+// Names accepted by createExtractor.
+std::vector<std::string> extractorNames();
+
+}  // namespace semloc

@@ -1,0 +1,26 @@
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "semloc/features/extractor.h"
+#include "semloc/matching/matcher.h"
+#include "semloc/semantic/labels.h"
+
+namespace semloc {
+
+// Segmentation as post-processing: keeps a match only when its two keypoints are
+// class-consistent (their label sets intersect). Unlabelled keypoints never pass.
+std::vector<cv::DMatch> filterClassConsistent(const std::vector<cv::DMatch>& matches,
+                                              const std::vector<LabelSet>& labels0,
+                                              const std::vector<LabelSet>& labels1);
+
+// Segmentation as pre-processing: for each class in `classes`, matches the keypoints labelled
+// with it in image 0 against those labelled with it in image 1 (ratio test within the class),
+// and pools the results. A pair found through several classes is kept once (the closest);
+// a query keypoint matched to different keypoints through different classes keeps the closest.
+std::vector<cv::DMatch> matchWithinClasses(const Features& f0, const std::vector<LabelSet>& labels0,
+                                           const Features& f1, const std::vector<LabelSet>& labels1,
+                                           uint64_t classes, const MatcherOptions& options);
+
+}  // namespace semloc

@@ -1,0 +1,357 @@
+#include "semloc/pipeline/relpose_job.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include "semloc/io/calibration.h"
+#include "semloc/io/image.h"
+#include "semloc/io/trajectory.h"
+#include "semloc/report/draw_matches.h"
+#include "semloc/util/atomic_file.h"
+#include "semloc/util/error.h"
+
+namespace semloc {
+
+namespace fs = std::filesystem;
+
+std::vector<std::pair<std::string, std::string>> readPairs(const fs::path& path) {
+  std::istringstream in(readFile(path));
+  std::vector<std::pair<std::string, std::string>> out;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (const auto h = line.find('#'); h != std::string::npos) line.resize(h);
+    std::istringstream ls(line);
+    std::vector<std::string> w;
+    std::string s;
+    while (ls >> s) w.push_back(s);
+    if (w.empty()) continue;
+    if (w.size() != 2)
+      throw InputError(path.string() + ":" + std::to_string(number) +
+                       ": expected 'image_a image_b'");
+    out.emplace_back(w[0], w[1]);
+  }
+  if (out.empty()) throw InputError(path.string() + ": no pairs");
+  return out;
+}
+
+namespace {
+
+// Looks up poses by image name: exact name, bare file name, or (for trajectories) the timestamp
+// from an image list (gray.txt beside or above the images) or from a numeric file stem.
+class PoseLookup {
+ public:
+  PoseLookup(const fs::path& poses, const fs::path& images_dir) : source_(poses.string()) {
+    if (looksLikeTrajectory(poses)) {
+      for (const auto& p : readTrajectory(poses)) by_time_[p.timestamp_ns] = p.T_world_cam;
+      for (const fs::path& d : {images_dir, images_dir.parent_path()}) {
+        std::error_code ec;
+        if (fs::exists(d / "gray.txt", ec)) {
+          for (const auto& [t, name] : readImageList(d / "gray.txt")) {
+            time_of_[name] = t;
+            time_of_[fs::path(name).filename().string()] = t;
+          }
+          break;
+        }
+      }
+    } else {
+      for (const auto& [name, T] : readNamedPoses(poses)) {
+        by_name_[name] = T;
+        by_name_[fs::path(name).filename().string()] = T;
+      }
+    }
+  }
+
+  std::optional<Rigid3> find(const std::string& name) const {
+    const std::string bare = fs::path(name).filename().string();
+    if (!by_name_.empty()) {
+      for (const auto& key : {name, bare})
+        if (auto it = by_name_.find(key); it != by_name_.end()) return it->second;
+      return std::nullopt;
+    }
+    std::optional<int64_t> t;
+    for (const auto& key : {name, bare})
+      if (auto it = time_of_.find(key); it != time_of_.end()) t = it->second;
+    if (!t) {
+      try {
+        t = parseTimestamp(fs::path(name).stem().string());
+      } catch (const InputError&) {
+      }
+    }
+    if (!t) return std::nullopt;
+    if (auto it = by_time_.find(*t); it != by_time_.end()) return it->second;
+    return std::nullopt;
+  }
+
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string source_;
+  std::map<std::string, Rigid3> by_name_;
+  std::map<int64_t, Rigid3> by_time_;
+  std::map<std::string, int64_t> time_of_;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double mean(const std::vector<double>& v) {
+  if (v.empty()) return 0;
+  double s = 0;
+  for (double x : v) s += x;
+  return s / v.size();
+}
+
+RelposeGroupStats groupStats(const std::vector<RelposePairRecord>& records, bool rotation_only) {
+  RelposeGroupStats g;
+  std::vector<double> rot, head, ratio;
+  for (const auto& r : records) {
+    if (!r.has_groundtruth || r.eval.rotation_only != rotation_only) continue;
+    ++g.pairs;
+    ratio.push_back(r.eval.correct_ratio);
+    if (!r.eval.estimated) continue;
+    ++g.estimated;
+    g.accurate += r.eval.accurate;
+    rot.push_back(r.eval.rotation_deg);
+    if (!rotation_only) head.push_back(r.eval.heading_deg);
+  }
+  g.mean_rotation_deg = mean(rot);
+  g.median_rotation_deg = median(rot);
+  g.mean_heading_deg = mean(head);
+  g.median_heading_deg = median(head);
+  g.mean_correct_ratio = mean(ratio);
+  return g;
+}
+
+nlohmann::json groupJson(const RelposeGroupStats& g) {
+  auto rate = [&](int n) { return g.pairs ? static_cast<double>(n) / g.pairs : 0.0; };
+  return {{"pairs", g.pairs},
+          {"estimated", g.estimated},
+          {"accurate", g.accurate},
+          {"estimated_rate", rate(g.estimated)},
+          {"accurate_rate", rate(g.accurate)},
+          {"mean_rotation_deg", g.mean_rotation_deg},
+          {"median_rotation_deg", g.median_rotation_deg},
+          {"mean_heading_deg", g.mean_heading_deg},
+          {"median_heading_deg", g.median_heading_deg},
+          {"mean_correct_ratio", g.mean_correct_ratio}};
+}
+
+std::string sanitize(const std::string& name) {
+  std::string s = fs::path(name).stem().string();
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  return s;
+}
+
+}  // namespace
+
+nlohmann::json RelposeSummary::toJson() const {
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const auto& r : records) {
+    nlohmann::json p = {{"image_a", r.image_a},         {"image_b", r.image_b},
+                        {"keypoints_a", r.keypoints_a}, {"keypoints_b", r.keypoints_b},
+                        {"matches", r.matches},         {"inliers", r.inliers},
+                        {"estimated", r.eval.estimated}, {"ms_features", r.ms_features},
+                        {"ms_matching", r.ms_matching}, {"ms_pose", r.ms_pose}};
+    if (r.has_groundtruth) {
+      p["rotation_only"] = r.eval.rotation_only;
+      p["rotation_error_deg"] = r.eval.rotation_deg;
+      p["heading_error_deg"] = r.eval.heading_deg;
+      p["correct"] = r.eval.num_correct;
+      p["correct_ratio"] = r.eval.correct_ratio;
+      p["accurate"] = r.eval.accurate;
+    }
+    pairs.push_back(p);
+  }
+  nlohmann::json j = {{"mode", mode},
+                      {"camera", camera_source},
+                      {"pairs", records.size()},
+                      {"estimated", estimated},
+                      {"estimated_rate", records.empty() ? 0.0 : double(estimated) / records.size()},
+                      {"mean_matches", mean_matches},
+                      {"mean_inliers", mean_inliers},
+                      {"has_groundtruth", has_groundtruth},
+                      {"per_pair", pairs}};
+  if (has_groundtruth) {
+    j["translation"] = groupJson(translation);
+    j["rotation_only"] = groupJson(rotation_only);
+  }
+  return j;
+}
+
+std::string RelposeSummary::toText() const {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(3);
+  o << "mode: " << mode << "\n";
+  o << "camera: " << camera_source << "\n";
+  o << "pairs: " << records.size() << "  estimated: " << estimated << "\n";
+  o << "mean matches: " << std::setprecision(1) << mean_matches
+    << "  mean inliers: " << mean_inliers << "\n";
+  if (records.size() == 1) {
+    const auto& r = records[0];
+    o << "keypoints: " << r.keypoints_a << " / " << r.keypoints_b << "  matches: " << r.matches
+      << "  inliers: " << r.inliers << "\n";
+  }
+  if (!has_groundtruth) {
+    o << "(no ground-truth poses: errors not computed)\n";
+    return o.str();
+  }
+  for (const auto& [name, g] :
+       {std::pair<const char*, const RelposeGroupStats&>{"translation pairs", translation},
+        {"rotation-only pairs", rotation_only}}) {
+    if (g.pairs == 0) continue;
+    o << std::setprecision(3);
+    o << name << ": " << g.pairs << "\n";
+    o << "  rotation error deg   median " << g.median_rotation_deg << "  mean "
+      << g.mean_rotation_deg << "\n";
+    if (&g == &translation)
+      o << "  heading error deg    median " << g.median_heading_deg << "  mean "
+        << g.mean_heading_deg << "\n";
+    o << "  mean correct ratio   " << g.mean_correct_ratio << "\n";
+    o << "  estimated rate       " << double(g.estimated) / g.pairs << "\n";
+    o << "  accurate rate        " << double(g.accurate) / g.pairs << "\n";
+  }
+  return o.str();
+}
+
+std::string RelposeSummary::toCsv() const {
+  std::ostringstream o;
+  o << std::setprecision(9);
+  o << "image_a,image_b,keypoints_a,keypoints_b,matches,inliers,estimated,rotation_only,"
+       "rotation_error_deg,heading_error_deg,correct,correct_ratio,accurate,ms_features,"
+       "ms_matching,ms_pose\n";
+  for (const auto& r : records) {
+    o << r.image_a << ',' << r.image_b << ',' << r.keypoints_a << ',' << r.keypoints_b << ','
+      << r.matches << ',' << r.inliers << ',' << int(r.eval.estimated) << ',';
+    if (r.has_groundtruth) {
+      o << int(r.eval.rotation_only) << ',';
+      if (r.eval.estimated)
+        o << r.eval.rotation_deg << ',' << r.eval.heading_deg << ',';
+      else
+        o << "nan,nan,";
+      o << r.eval.num_correct << ',' << r.eval.correct_ratio << ',' << int(r.eval.accurate);
+    } else {
+      o << ",,,,,";
+    }
+    o << ',' << r.ms_features << ',' << r.ms_matching << ',' << r.ms_pose << '\n';
+  }
+  return o.str();
+}
+
+RelposeSummary runRelposeJob(const RelposeJob& job,
+                             const std::function<void(size_t, size_t)>& progress) {
+  job.options.Check();
+  if (job.pairs.empty()) throw InputError("relpose: no pairs given");
+  std::error_code ec;
+  if (!fs::is_directory(job.images_dir, ec))
+    throw InputError(job.images_dir.string() + ": no such image folder");
+
+  ClassSet classes = ClassSet::defaultIss();
+  if (job.classes) classes = loadClassSet(*job.classes);
+  DetectionSet detections;
+  detections.classes = classes;
+  if (job.detections) {
+    detections = loadDetections(*job.detections, job.classes ? &classes : nullptr);
+    classes = detections.classes;
+  } else if (job.options.mode != TwoViewMode::kBaseline) {
+    throw InputError("relpose: mode '" + twoViewModeName(job.options.mode) +
+                     "' needs detections (--detections FILE)");
+  }
+  std::optional<PoseLookup> poses;
+  if (job.poses) poses.emplace(*job.poses, job.images_dir);
+
+  RelposeSummary summary;
+  summary.mode = twoViewModeName(job.options.mode);
+  std::map<std::string, TwoViewImage> cache;  // images are often shared between pairs
+  std::optional<Camera> camera;
+  auto load = [&](const std::string& name) -> const TwoViewImage& {
+    if (auto it = cache.find(name); it != cache.end()) return it->second;
+    TwoViewImage img;
+    img.gray = loadGray(job.images_dir / name);
+    if (!camera) {
+      camera = resolveCamera(job.camera, job.images_dir, img.gray.size());
+      if (camera) {
+        summary.camera_source =
+            job.camera ? job.camera->string() : findCalibration(job.images_dir)->string();
+      } else {
+        camera = assumedCamera(img.gray.size());
+        std::ostringstream s;
+        s << "assumed pinhole fx=fy=" << std::setprecision(5) << camera->fx
+          << " (nav_cam focal scaled to the width; pass --camera for real errors)";
+        summary.camera_source = s.str();
+      }
+    }
+    if (img.gray.cols != camera->width || img.gray.rows != camera->height)
+      throw InputError((job.images_dir / name).string() + ": image size differs from the camera");
+    img.camera = *camera;
+    if (job.detections) {
+      if (!detections.contains(name))
+        throw InputError(job.detections->string() + ": no entry for image '" + name + "'");
+      img.detections = clipDetections(detections.find(name), img.gray.size(), name);
+    }
+    if (cache.size() > 64) cache.clear();
+    return cache.emplace(name, std::move(img)).first->second;
+  };
+
+  size_t done = 0;
+  for (const auto& [name_a, name_b] : job.pairs) {
+    const TwoViewImage a = load(name_a);
+    const TwoViewImage& b = load(name_b);
+    const TwoViewResult res = runTwoView(a, b, classes, job.options);
+    RelposePairRecord rec;
+    rec.image_a = name_a;
+    rec.image_b = name_b;
+    rec.keypoints_a = static_cast<int>(res.features0.size());
+    rec.keypoints_b = static_cast<int>(res.features1.size());
+    rec.matches = static_cast<int>(res.matches.size());
+    rec.inliers = res.pose.num_inliers;
+    rec.eval.estimated = res.pose.success;
+    rec.ms_features = res.ms_features;
+    rec.ms_matching = res.ms_matching;
+    rec.ms_pose = res.ms_pose;
+    if (poses) {
+      const auto Ta = poses->find(name_a), Tb = poses->find(name_b);
+      if (!Ta || !Tb)
+        throw InputError(poses->source() + ": no pose for image '" + (Ta ? name_b : name_a) + "'");
+      rec.has_groundtruth = true;
+      rec.eval = evaluateTwoView(res, b.camera, relativePose(*Ta, *Tb), job.options);
+    }
+    if (job.draw) {
+      const cv::Mat canvas =
+          drawMatches(a.gray, res.features0.keypoints, a.detections, b.gray,
+                      res.features1.keypoints, b.detections, res.matches, res.pose.inliers, classes);
+      writeImageAtomic(job.out_dir / "draw" / (sanitize(name_a) + "__" + sanitize(name_b) + ".png"),
+                       canvas);
+    }
+    summary.records.push_back(rec);
+    if (progress) progress(++done, job.pairs.size());
+  }
+
+  std::vector<double> m, inl;
+  for (const auto& r : summary.records) {
+    m.push_back(r.matches);
+    inl.push_back(r.inliers);
+    summary.estimated += r.eval.estimated;
+  }
+  summary.mean_matches = mean(m);
+  summary.mean_inliers = mean(inl);
+  summary.has_groundtruth = poses.has_value();
+  if (summary.has_groundtruth) {
+    summary.translation = groupStats(summary.records, false);
+    summary.rotation_only = groupStats(summary.records, true);
+  }
+  writeFileAtomic(job.out_dir / "pairs.csv", summary.toCsv());
+  writeFileAtomic(job.out_dir / "summary.json", summary.toJson().dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace semloc

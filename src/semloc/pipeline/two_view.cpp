@@ -1,0 +1,116 @@
+#include "semloc/pipeline/two_view.h"
+
+#include <chrono>
+
+#include "semloc/matching/semantic_filter.h"
+#include "semloc/util/error.h"
+
+namespace semloc {
+
+std::string twoViewModeName(TwoViewMode mode) {
+  switch (mode) {
+    case TwoViewMode::kBaseline:
+      return "baseline";
+    case TwoViewMode::kPre:
+      return "pre";
+    case TwoViewMode::kPost:
+      return "post";
+  }
+  return "?";
+}
+
+TwoViewMode twoViewModeFromName(const std::string& name) {
+  if (name == "baseline") return TwoViewMode::kBaseline;
+  if (name == "pre") return TwoViewMode::kPre;
+  if (name == "post") return TwoViewMode::kPost;
+  throw OptionError("unknown two-view mode '" + name + "' (expected baseline, pre or post)");
+}
+
+void TwoViewOptions::Check() const {
+  extractor.Check();
+  matcher.Check();
+  pose.Check();
+  require(correct.epipolar_threshold > 0, "correct-match threshold must be > 0");
+  require(accurate_rotation_deg > 0 && accurate_heading_deg > 0, "accuracy bounds must be > 0");
+}
+
+namespace {
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const ClassSet& classes,
+                         const TwoViewOptions& options) {
+  options.Check();
+  const uint64_t class_filter = options.static_only ? classes.staticMask() : classes.allMask();
+  const auto extractor = createExtractor(options.extractor);
+  TwoViewResult r;
+
+  auto t0 = std::chrono::steady_clock::now();
+  const bool masked = options.mode == TwoViewMode::kPre;
+  const cv::Mat mask_a =
+      masked ? maskFromDetections(a.detections, a.gray.size(), class_filter) : cv::Mat();
+  const cv::Mat mask_b =
+      masked ? maskFromDetections(b.detections, b.gray.size(), class_filter) : cv::Mat();
+  r.features0 = extractor->extract(a.gray, mask_a);
+  r.features1 = extractor->extract(b.gray, mask_b);
+  r.labels0 = labelKeypoints(r.features0.keypoints, a.detections, class_filter);
+  r.labels1 = labelKeypoints(r.features1.keypoints, b.detections, class_filter);
+  r.ms_features = msSince(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  switch (options.mode) {
+    case TwoViewMode::kBaseline:
+      r.matches = matchDescriptors(r.features0.descriptors, r.features1.descriptors,
+                                   r.features0.norm, options.matcher);
+      break;
+    case TwoViewMode::kPre:
+      r.matches = matchWithinClasses(r.features0, r.labels0, r.features1, r.labels1, class_filter,
+                                     options.matcher);
+      break;
+    case TwoViewMode::kPost:
+      r.matches = filterClassConsistent(
+          matchDescriptors(r.features0.descriptors, r.features1.descriptors, r.features0.norm,
+                           options.matcher),
+          r.labels0, r.labels1);
+      break;
+  }
+  r.ms_matching = msSince(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  r.x0.reserve(r.matches.size());
+  r.x1.reserve(r.matches.size());
+  for (const auto& m : r.matches) {
+    const auto& p0 = r.features0.keypoints[m.queryIdx].pt;
+    const auto& p1 = r.features1.keypoints[m.trainIdx].pt;
+    r.x0.push_back(a.camera.pixelToNormalized({p0.x, p0.y}));
+    r.x1.push_back(b.camera.pixelToNormalized({p1.x, p1.y}));
+  }
+  const double focal = 0.5 * (a.camera.meanFocal() + b.camera.meanFocal());
+  r.pose = estimateRelativePose(r.x0, r.x1, focal, options.pose);
+  r.ms_pose = msSince(t0);
+  return r;
+}
+
+TwoViewEvaluation evaluateTwoView(const TwoViewResult& result, const Camera& camera_b,
+                                  const Rigid3& T_c1_c0, const TwoViewOptions& options) {
+  TwoViewEvaluation e;
+  const auto correct = correctMatches(result.x0, result.x1, camera_b, T_c1_c0, options.correct);
+  e.rotation_only = correct.rotation_only;
+  e.num_correct = correct.num_correct;
+  e.correct_ratio = correct.ratio();
+  e.estimated = result.pose.success;
+  if (e.estimated) {
+    const auto err = relativePoseErrors(result.pose.R, result.pose.t, T_c1_c0);
+    e.rotation_deg = err.rotation_deg;
+    e.heading_deg = e.rotation_only ? 0.0 : err.heading_deg;
+    e.accurate = e.rotation_deg < options.accurate_rotation_deg &&
+                 (e.rotation_only || e.heading_deg < options.accurate_heading_deg);
+  }
+  return e;
+}
+
+}  // namespace semloc

@@ -1,0 +1,71 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "semloc/camera/camera.h"
+#include "semloc/estimators/relative_pose.h"
+#include "semloc/evaluation/two_view_metrics.h"
+#include "semloc/features/extractor.h"
+#include "semloc/matching/matcher.h"
+#include "semloc/semantic/classes.h"
+#include "semloc/semantic/detections.h"
+#include "semloc/semantic/labels.h"
+
+namespace semloc {
+
+// The paper's image-matching experiment, for one pair of images.
+//   baseline: no semantics.
+//   pre:  features detected only inside boxes, matched only between keypoints of the same class
+//         (ratio test within the class), pooled.
+//   post: match everything (ratio test over all features), keep class-consistent matches.
+enum class TwoViewMode { kBaseline, kPre, kPost };
+std::string twoViewModeName(TwoViewMode mode);
+TwoViewMode twoViewModeFromName(const std::string& name);  // throws OptionError
+
+struct TwoViewOptions {
+  TwoViewMode mode = TwoViewMode::kBaseline;
+  bool static_only = false;  // pre/post: only static classes (default: all detected classes)
+  ExtractorOptions extractor;
+  MatcherOptions matcher;
+  RelativePoseOptions pose;
+  CorrectMatchOptions correct;
+  double accurate_rotation_deg = 5.0;   // "accurate": rotation error below this ...
+  double accurate_heading_deg = 30.0;   // ... and heading error below this
+
+  void Check() const;
+};
+
+struct TwoViewImage {
+  cv::Mat gray;                      // 8-bit grayscale
+  std::vector<Detection> detections;  // clipped to the image
+  Camera camera;
+};
+
+struct TwoViewResult {
+  Features features0, features1;
+  std::vector<LabelSet> labels0, labels1;
+  std::vector<cv::DMatch> matches;  // queryIdx -> features0, trainIdx -> features1
+  std::vector<Eigen::Vector2d> x0, x1;  // normalised undistorted coordinates of the matches
+  RelativePoseResult pose;
+  double ms_features = 0, ms_matching = 0, ms_pose = 0;
+};
+
+// Masks, features, labels, matching and the five-point relative pose for one pair.
+TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const ClassSet& classes,
+                         const TwoViewOptions& options);
+
+// Errors of a result against the true relative pose T_c1_c0 (camera a -> camera b).
+struct TwoViewEvaluation {
+  bool estimated = false;
+  bool accurate = false;
+  bool rotation_only = false;
+  double rotation_deg = 0, heading_deg = 0;  // valid when estimated
+  int num_correct = 0;
+  double correct_ratio = 0;  // over all matches; 0 when there are none
+};
+TwoViewEvaluation evaluateTwoView(const TwoViewResult& result, const Camera& camera_b,
+                                  const Rigid3& T_c1_c0, const TwoViewOptions& options);
+
+}  // namespace semloc

@@ -1,0 +1,68 @@
+#include "semloc/util/atomic_file.h"
+
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <system_error>
+#include <vector>
+
+#include "semloc/util/error.h"
+
+namespace semloc {
+
+namespace fs = std::filesystem;
+
+void writeFileAtomic(const fs::path& path, std::string_view content) {
+  std::error_code ec;
+  if (path.has_parent_path()) {
+    fs::create_directories(path.parent_path(), ec);
+    if (ec) {
+      throw InputError(path.parent_path().string() + ": cannot create folder: " + ec.message());
+    }
+  }
+  fs::path tmp = path;
+  tmp += ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path.string() + ": cannot open for writing");
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.flush();
+    if (!out) {
+      out.close();
+      fs::remove(tmp, ec);
+      throw InputError(path.string() + ": write failed");
+    }
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw InputError(path.string() + ": cannot rename temporary file into place");
+  }
+}
+
+void writeImageAtomic(const fs::path& path, const cv::Mat& image) {
+  std::vector<uchar> buffer;
+  std::string ext = path.extension().string();
+  if (ext.empty()) throw InputError(path.string() + ": image file name needs an extension");
+  bool ok = false;
+  try {
+    ok = cv::imencode(ext, image, buffer);
+  } catch (const cv::Exception& e) {
+    throw InputError(path.string() + ": cannot encode image: " + e.what());
+  }
+  if (!ok) throw InputError(path.string() + ": cannot encode image");
+  writeFileAtomic(path, std::string_view(reinterpret_cast<const char*>(buffer.data()), buffer.size()));
+}
+
+std::string readFile(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path.string() + ": no such file");
+  if (fs::is_directory(path, ec)) throw InputError(path.string() + ": is a folder, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot open for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace semloc

@@ -1,0 +1,21 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include <opencv2/core.hpp>
+
+namespace semloc {
+
+// Writes `content` to `path` through a temporary file in the same folder and a rename, so a
+// reader never sees a half-written file. Creates missing parent folders. Throws InputError.
+void writeFileAtomic(const std::filesystem::path& path, std::string_view content);
+
+// Encodes `image` by the extension of `path` (png, jpg, ...) and writes it atomically.
+void writeImageAtomic(const std::filesystem::path& path, const cv::Mat& image);
+
+// Reads a whole file; throws InputError naming the file when it cannot be read.
+std::string readFile(const std::filesystem::path& path);
+
+}  // namespace semloc

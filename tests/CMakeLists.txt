@@ -1,0 +1,12 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB_RECURSE SEMLOC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(semloc_tests ${SEMLOC_TEST_SOURCES})
+target_link_libraries(semloc_tests PRIVATE semloc semloc_warnings GTest::gtest GTest::gtest_main)
+target_include_directories(semloc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(semloc_tests PRIVATE
+  SEMLOC_SHARED_DIR="${SEMLOC_SHARED_DIR}"
+  SEMLOC_CLI="$<TARGET_FILE:semloc_cli>")
+add_dependencies(semloc_tests semloc_cli)
+gtest_discover_tests(semloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
