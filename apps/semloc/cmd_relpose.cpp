@@ -63,8 +63,9 @@ void registerRelpose(CLI::App& app) {
   pairs->excludes(pair);
   cmd->add_option("--images", args->images, "Folder the image names are relative to")->required();
   cmd->add_option("--detections", args->detections, "Detections JSON (needed by pre/post)");
-  cmd->add_option("--poses", args->poses,
-                  "Ground-truth poses: TUM trajectory (with gray.txt) or 'name tx ty tz qx qy qz qw'");
+  cmd->add_option(
+      "--poses", args->poses,
+      "Ground-truth poses: TUM trajectory (with gray.txt) or 'name tx ty tz qx qy qz qw'");
   cmd->add_option("--camera", args->camera,
                   "Camera file (JSON/YAML, or Astrobee calib .txt); default: found beside images");
   cmd->add_option("--classes", args->classes, "Class set JSON (default: the detections' own)");

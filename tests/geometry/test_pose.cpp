@@ -31,8 +31,9 @@ TEST(Pose, HeadingErrorFoldsSign) {
 TEST(Pose, RelativePoseMapsCamera0PointsIntoCamera1) {
   const Rigid3 Tw0 = makeRigid(Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY())),
                                Eigen::Vector3d(1, 2, 3));
-  const Rigid3 Tw1 = makeRigid(Eigen::Quaterniond(Eigen::AngleAxisd(-0.4, Eigen::Vector3d::UnitX())),
-                               Eigen::Vector3d(0, -1, 2));
+  const Rigid3 Tw1 =
+      makeRigid(Eigen::Quaterniond(Eigen::AngleAxisd(-0.4, Eigen::Vector3d::UnitX())),
+                Eigen::Vector3d(0, -1, 2));
   const Eigen::Vector3d Xw(0.3, 0.7, 5.0);
   const Eigen::Vector3d X0 = Tw0.inverse() * Xw, X1 = Tw1.inverse() * Xw;
   EXPECT_LT((relativePose(Tw0, Tw1) * X0 - X1).norm(), 1e-12);

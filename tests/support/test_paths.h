@@ -1,10 +1,11 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 
 namespace semloc::test {
 
@@ -16,11 +17,11 @@ inline std::filesystem::path issReal(const std::string& name) {
 }
 inline bool haveShared() { return std::filesystem::exists(sharedDir() / "data" / "iss-real"); }
 
-#define SEMLOC_REQUIRE_SHARED()                                                          \
-  do {                                                                                   \
-    if (!::semloc::test::haveShared())                                                   \
-      GTEST_SKIP() << "shared data not found at " << ::semloc::test::sharedDir()         \
-                   << " (set -DSEMLOC_SHARED_DIR=...); skipping real-image test";        \
+#define SEMLOC_REQUIRE_SHARED()                                                   \
+  do {                                                                            \
+    if (!::semloc::test::haveShared())                                            \
+      GTEST_SKIP() << "shared data not found at " << ::semloc::test::sharedDir()  \
+                   << " (set -DSEMLOC_SHARED_DIR=...); skipping real-image test"; \
   } while (0)
 
 // A fresh temporary folder per test, removed at the end.
@@ -34,7 +35,10 @@ class TempDir {
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }
-  ~TempDir() { std::filesystem::remove_all(path_); }
+  // Set SEMLOC_KEEP_TEST_DIRS=1 to keep the folder for inspection.
+  ~TempDir() {
+    if (!std::getenv("SEMLOC_KEEP_TEST_DIRS")) std::filesystem::remove_all(path_);
+  }
   const std::filesystem::path& path() const { return path_; }
   std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
 

@@ -3,7 +3,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/LU>
-
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -87,8 +86,10 @@ Eigen::Vector2d Camera::undistort(const Eigen::Vector2d& d) const {
         if (r.squaredNorm() < 1e-30) break;
         const double h = 1e-7;
         Eigen::Matrix2d J;
-        J.col(0) = (distort(u + Eigen::Vector2d(h, 0)) - distort(u - Eigen::Vector2d(h, 0))) / (2 * h);
-        J.col(1) = (distort(u + Eigen::Vector2d(0, h)) - distort(u - Eigen::Vector2d(0, h))) / (2 * h);
+        J.col(0) =
+            (distort(u + Eigen::Vector2d(h, 0)) - distort(u - Eigen::Vector2d(h, 0))) / (2 * h);
+        J.col(1) =
+            (distort(u + Eigen::Vector2d(0, h)) - distort(u - Eigen::Vector2d(0, h))) / (2 * h);
         u -= J.inverse() * r;
       }
       return u;

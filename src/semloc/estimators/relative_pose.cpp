@@ -1,11 +1,108 @@
 #include "semloc/estimators/relative_pose.h"
 
+#include <Eigen/Cholesky>
+#include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
+#include "semloc/geometry/pose.h"
 #include "semloc/util/error.h"
 
 namespace semloc {
+
+double sampsonError(const Eigen::Matrix3d& E, const Eigen::Vector2d& x0,
+                    const Eigen::Vector2d& x1) {
+  const Eigen::Vector3d h0 = x0.homogeneous(), h1 = x1.homogeneous();
+  const Eigen::Vector3d Ex0 = E * h0, Etx1 = E.transpose() * h1;
+  const double den =
+      Ex0.x() * Ex0.x() + Ex0.y() * Ex0.y() + Etx1.x() * Etx1.x() + Etx1.y() * Etx1.y();
+  if (den <= 0) return std::numeric_limits<double>::infinity();
+  return std::abs(h1.dot(Ex0)) / std::sqrt(den);
+}
+
+namespace {
+
+// Parameters: 3 for a rotation update exp([w]) R, 2 for t moved in its tangent plane.
+struct PoseUpdate {
+  Eigen::Matrix3d R;
+  Eigen::Vector3d t;
+};
+
+PoseUpdate applyUpdate(const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                       const Eigen::Matrix<double, 5, 1>& d) {
+  Eigen::Vector3d b1 = t.unitOrthogonal();
+  Eigen::Vector3d b2 = t.cross(b1).normalized();
+  const Eigen::Vector3d w = d.head<3>();
+  const double angle = w.norm();
+  const Eigen::Matrix3d dR =
+      angle > 0 ? Eigen::AngleAxisd(angle, w / angle).matrix() : Eigen::Matrix3d::Identity();
+  return {dR * R, (t + d(3) * b1 + d(4) * b2).normalized()};
+}
+
+double residuals(const std::vector<Eigen::Vector2d>& x0, const std::vector<Eigen::Vector2d>& x1,
+                 const Eigen::Matrix3d& R, const Eigen::Vector3d& t, Eigen::VectorXd& r) {
+  const Eigen::Matrix3d E = essentialFromPose(R, t);
+  r.resize(static_cast<Eigen::Index>(x0.size()));
+  for (size_t i = 0; i < x0.size(); ++i) {
+    const Eigen::Vector3d h0 = x0[i].homogeneous(), h1 = x1[i].homogeneous();
+    const Eigen::Vector3d Ex0 = E * h0, Etx1 = E.transpose() * h1;
+    const double den =
+        Ex0.x() * Ex0.x() + Ex0.y() * Ex0.y() + Etx1.x() * Etx1.x() + Etx1.y() * Etx1.y();
+    r(static_cast<Eigen::Index>(i)) = den > 0 ? h1.dot(Ex0) / std::sqrt(den) : 0.0;
+  }
+  return r.squaredNorm();
+}
+
+}  // namespace
+
+bool refineRelativePose(const std::vector<Eigen::Vector2d>& x0,
+                        const std::vector<Eigen::Vector2d>& x1, Eigen::Matrix3d& R,
+                        Eigen::Vector3d& t, int iterations) {
+  if (x0.size() < 6) return false;
+  Eigen::VectorXd r, rp, rm;
+  double cost = residuals(x0, x1, R, t, r);
+  const double start = cost;
+  double lambda = 1e-3;
+  const Eigen::Index n = r.size();
+  for (int it = 0; it < iterations; ++it) {
+    Eigen::MatrixXd J(n, 5);
+    const double h = 1e-7;
+    for (int k = 0; k < 5; ++k) {
+      Eigen::Matrix<double, 5, 1> d = Eigen::Matrix<double, 5, 1>::Zero();
+      d(k) = h;
+      const PoseUpdate p = applyUpdate(R, t, d);
+      d(k) = -h;
+      const PoseUpdate m = applyUpdate(R, t, d);
+      residuals(x0, x1, p.R, p.t, rp);
+      residuals(x0, x1, m.R, m.t, rm);
+      J.col(k) = (rp - rm) / (2 * h);
+    }
+    const Eigen::Matrix<double, 5, 5> JtJ = J.transpose() * J;
+    const Eigen::Matrix<double, 5, 1> g = J.transpose() * r;
+    bool improved = false;
+    for (int tries = 0; tries < 10 && !improved; ++tries) {
+      Eigen::Matrix<double, 5, 5> A = JtJ;
+      A.diagonal() *= 1 + lambda;
+      const Eigen::Matrix<double, 5, 1> d = -A.ldlt().solve(g);
+      const PoseUpdate u = applyUpdate(R, t, d);
+      const double c = residuals(x0, x1, u.R, u.t, rp);
+      if (c < cost) {
+        R = u.R;
+        t = u.t;
+        r = rp;
+        improved = cost - c > 1e-14 * cost;
+        cost = c;
+        lambda = std::max(1e-9, lambda / 10);
+        if (!improved) it = iterations;  // converged
+        improved = true;
+      } else {
+        lambda *= 10;
+      }
+    }
+    if (!improved) break;
+  }
+  return cost < start;
+}
 
 void RelativePoseOptions::Check() const {
   require(threshold_px > 0, "relative pose: threshold must be > 0");
@@ -50,6 +147,33 @@ RelativePoseResult estimateRelativePose(const std::vector<Eigen::Vector2d>& x0,
   cv::cv2eigen(E, r.E);
   for (size_t i = 0; i < x0.size(); ++i) r.inliers[i] = mask.at<uchar>(static_cast<int>(i)) != 0;
   r.num_inliers = cv::countNonZero(mask);
+  // Refine on the inliers and re-score with the same threshold (OpenCV's RANSAC scores with the
+  // squared Sampson distance against threshold^2, as here).
+  const double thr = options.threshold_px / mean_focal;
+  for (int round = 0; round < options.refine_rounds; ++round) {
+    std::vector<Eigen::Vector2d> in0, in1;
+    for (size_t i = 0; i < x0.size(); ++i)
+      if (r.inliers[i]) {
+        in0.push_back(x0[i]);
+        in1.push_back(x1[i]);
+      }
+    Eigen::Matrix3d R2 = r.R;
+    Eigen::Vector3d t2 = r.t;
+    if (!refineRelativePose(in0, in1, R2, t2)) break;
+    const Eigen::Matrix3d E2 = essentialFromPose(R2, t2);
+    std::vector<char> inl(x0.size());
+    int count = 0;
+    for (size_t i = 0; i < x0.size(); ++i) {
+      inl[i] = sampsonError(E2, x0[i], x1[i]) < thr;
+      count += inl[i];
+    }
+    if (count < options.min_matches) break;
+    r.R = R2;
+    r.t = t2;
+    r.E = E2;
+    r.inliers = std::move(inl);
+    r.num_inliers = count;
+  }
   r.success = r.R.allFinite() && r.t.allFinite();
   return r;
 }

@@ -6,10 +6,11 @@
 namespace semloc {
 
 struct RelativePoseOptions {
-  double threshold_px = 1.0;     // RANSAC threshold in pixels (divided by the mean focal length)
-  double confidence = 0.99999;   // as the SuperGlue evaluation
+  double threshold_px = 1.0;    // RANSAC threshold in pixels (divided by the mean focal length)
+  double confidence = 0.99999;  // as the SuperGlue evaluation
   int max_iterations = 10000;
-  int min_matches = 5;           // fewer: no estimate
+  int min_matches = 5;    // fewer: no estimate
+  int refine_rounds = 2;  // Sampson-error refinement of R, t on the inliers, then re-scoring
 
   void Check() const;
 };
@@ -23,11 +24,21 @@ struct RelativePoseResult {
   int num_inliers = 0;
 };
 
-// Five-point essential matrix (Nister) in RANSAC on normalised undistorted coordinates, then
-// the cheirality check to pick R, t. x0[i] <-> x1[i]. Deterministic (OpenCV's RANSAC has a
-// fixed seed).
+// Five-point essential matrix (Nister) in RANSAC on normalised undistorted coordinates (OpenCV),
+// the cheirality check to pick R, t, then `refine_rounds` rounds of Levenberg-Marquardt on the
+// Sampson error of the inliers followed by re-scoring. x0[i] <-> x1[i]. Deterministic (OpenCV's
+// RANSAC has a fixed seed).
 RelativePoseResult estimateRelativePose(const std::vector<Eigen::Vector2d>& x0,
                                         const std::vector<Eigen::Vector2d>& x1, double mean_focal,
                                         const RelativePoseOptions& options);
+
+// Sampson error (normalised units, not squared) of a correspondence under E.
+double sampsonError(const Eigen::Matrix3d& E, const Eigen::Vector2d& x0, const Eigen::Vector2d& x1);
+
+// Minimises the Sampson error of the given correspondences over R and unit t (LM); returns
+// false when it did not improve.
+bool refineRelativePose(const std::vector<Eigen::Vector2d>& x0,
+                        const std::vector<Eigen::Vector2d>& x1, Eigen::Matrix3d& R,
+                        Eigen::Vector3d& t, int iterations = 20);
 
 }  // namespace semloc

@@ -16,8 +16,7 @@ double symmetricEpipolarSq(const Eigen::Matrix3d& E, const Eigen::Vector2d& x0,
 
 CorrectMatchResult correctMatches(const std::vector<Eigen::Vector2d>& x0,
                                   const std::vector<Eigen::Vector2d>& x1, const Camera& cam1,
-                                  const Rigid3& T_c1_c0,
-                                  const CorrectMatchOptions& options) {
+                                  const Rigid3& T_c1_c0, const CorrectMatchOptions& options) {
   CorrectMatchResult r;
   r.correct.assign(x0.size(), 0);
   const Eigen::Matrix3d R = T_c1_c0.linear();

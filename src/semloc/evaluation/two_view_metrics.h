@@ -15,9 +15,9 @@ double symmetricEpipolarSq(const Eigen::Matrix3d& E, const Eigen::Vector2d& x0,
                            const Eigen::Vector2d& x1);
 
 struct CorrectMatchOptions {
-  double epipolar_threshold = 5e-4;    // squared symmetric epipolar distance
+  double epipolar_threshold = 5e-4;      // squared symmetric epipolar distance
   double rotation_only_baseline = 0.01;  // |t_gt| below this (metres): rotation-only pair
-  double transfer_threshold_px = 2.0;  // rotation-only pairs: transfer error under K R K^-1
+  double transfer_threshold_px = 2.0;    // rotation-only pairs: transfer error under K R K^-1
 };
 
 struct CorrectMatchResult {
@@ -34,8 +34,7 @@ struct CorrectMatchResult {
 // (The epipolar distance is invariant to the scale of t, so metres or unit t give the same.)
 CorrectMatchResult correctMatches(const std::vector<Eigen::Vector2d>& x0,
                                   const std::vector<Eigen::Vector2d>& x1, const Camera& cam1,
-                                  const Rigid3& T_c1_c0,
-                                  const CorrectMatchOptions& options = {});
+                                  const Rigid3& T_c1_c0, const CorrectMatchOptions& options = {});
 
 // Relative-pose errors of an estimate (R, unit t) against the truth (R_gt, t_gt in metres).
 struct RelativePoseErrors {

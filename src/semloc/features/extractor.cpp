@@ -13,13 +13,16 @@ void ExtractorOptions::Check() const {
           "unknown feature extractor '" + name + "'");
   require(max_features >= 0, "max_features must be >= 0");
   require(dynamic_min >= 0 && dynamic_max >= 0, "dynamic threshold bounds must be >= 0");
-  require(dynamic_min == 0 || dynamic_max >= dynamic_min,
-          "dynamic threshold needs MIN <= MAX");
+  require(dynamic_min == 0 || dynamic_max >= dynamic_min, "dynamic threshold needs MIN <= MAX");
 }
 
 nlohmann::json ExtractorOptions::toJson() const {
-  return {{"name", name},           {"max_features", max_features}, {"threshold", threshold},
-          {"upright", upright},     {"extended", extended},         {"dynamic_min", dynamic_min},
+  return {{"name", name},
+          {"max_features", max_features},
+          {"threshold", threshold},
+          {"upright", upright},
+          {"extended", extended},
+          {"dynamic_min", dynamic_min},
           {"dynamic_max", dynamic_max}};
 }
 

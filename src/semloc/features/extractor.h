@@ -22,11 +22,11 @@ struct Features {
 // Settings of a feature extractor. Every field has a default; `name` selects the algorithm.
 struct ExtractorOptions {
   std::string name = "sift";  // sift | orb | akaze (and surf when built in)
-  int max_features = 0;        // sift/orb: keep the N best (0 = all for sift, 5000 for orb)
-  double threshold = -1;       // algorithm's own detector threshold; < 0 = its default
-  bool upright = false;        // no orientation (where the algorithm supports it)
-  bool extended = false;       // 128-D descriptor (surf)
-  int dynamic_min = 0;         // dynamic threshold: keep the count in [min, max] (0 = off)
+  int max_features = 0;       // sift/orb: keep the N best (0 = all for sift, 5000 for orb)
+  double threshold = -1;      // algorithm's own detector threshold; < 0 = its default
+  bool upright = false;       // no orientation (where the algorithm supports it)
+  bool extended = false;      // 128-D descriptor (surf)
+  int dynamic_min = 0;        // dynamic threshold: keep the count in [min, max] (0 = off)
   int dynamic_max = 0;
 
   void Check() const;  // throws OptionError

@@ -30,9 +30,9 @@ Features OpenCvExtractor::extract(const cv::Mat& gray, const cv::Mat& mask) cons
     out.norm = cv::NORM_HAMMING;
   } else {
     const float thr = options_.threshold >= 0 ? static_cast<float>(options_.threshold) : 0.001f;
-    f = cv::AKAZE::create(options_.upright ? cv::AKAZE::DESCRIPTOR_MLDB_UPRIGHT
-                                           : cv::AKAZE::DESCRIPTOR_MLDB,
-                          0, 3, thr);
+    f = cv::AKAZE::create(
+        options_.upright ? cv::AKAZE::DESCRIPTOR_MLDB_UPRIGHT : cv::AKAZE::DESCRIPTOR_MLDB, 0, 3,
+        thr);
     out.norm = cv::NORM_HAMMING;
   }
   f->detectAndCompute(gray, mask, out.keypoints, out.descriptors);

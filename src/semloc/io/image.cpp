@@ -17,7 +17,8 @@ cv::Mat loadGray(const std::filesystem::path& path) {
   } catch (const cv::Exception&) {
     img.release();
   }
-  if (img.empty()) throw InputError(path.string() + ": not a readable image (corrupt or unknown format)");
+  if (img.empty())
+    throw InputError(path.string() + ": not a readable image (corrupt or unknown format)");
   return img;
 }
 

@@ -157,11 +157,11 @@ std::string sanitize(const std::string& name) {
 nlohmann::json RelposeSummary::toJson() const {
   nlohmann::json pairs = nlohmann::json::array();
   for (const auto& r : records) {
-    nlohmann::json p = {{"image_a", r.image_a},         {"image_b", r.image_b},
-                        {"keypoints_a", r.keypoints_a}, {"keypoints_b", r.keypoints_b},
-                        {"matches", r.matches},         {"inliers", r.inliers},
+    nlohmann::json p = {{"image_a", r.image_a},          {"image_b", r.image_b},
+                        {"keypoints_a", r.keypoints_a},  {"keypoints_b", r.keypoints_b},
+                        {"matches", r.matches},          {"inliers", r.inliers},
                         {"estimated", r.eval.estimated}, {"ms_features", r.ms_features},
-                        {"ms_matching", r.ms_matching}, {"ms_pose", r.ms_pose}};
+                        {"ms_matching", r.ms_matching},  {"ms_pose", r.ms_pose}};
     if (r.has_groundtruth) {
       p["rotation_only"] = r.eval.rotation_only;
       p["rotation_error_deg"] = r.eval.rotation_deg;
@@ -172,15 +172,16 @@ nlohmann::json RelposeSummary::toJson() const {
     }
     pairs.push_back(p);
   }
-  nlohmann::json j = {{"mode", mode},
-                      {"camera", camera_source},
-                      {"pairs", records.size()},
-                      {"estimated", estimated},
-                      {"estimated_rate", records.empty() ? 0.0 : double(estimated) / records.size()},
-                      {"mean_matches", mean_matches},
-                      {"mean_inliers", mean_inliers},
-                      {"has_groundtruth", has_groundtruth},
-                      {"per_pair", pairs}};
+  nlohmann::json j = {
+      {"mode", mode},
+      {"camera", camera_source},
+      {"pairs", records.size()},
+      {"estimated", estimated},
+      {"estimated_rate", records.empty() ? 0.0 : double(estimated) / records.size()},
+      {"mean_matches", mean_matches},
+      {"mean_inliers", mean_inliers},
+      {"has_groundtruth", has_groundtruth},
+      {"per_pair", pairs}};
   if (has_groundtruth) {
     j["translation"] = groupJson(translation);
     j["rotation_only"] = groupJson(rotation_only);
@@ -326,9 +327,9 @@ RelposeSummary runRelposeJob(const RelposeJob& job,
       rec.eval = evaluateTwoView(res, b.camera, relativePose(*Ta, *Tb), job.options);
     }
     if (job.draw) {
-      const cv::Mat canvas =
-          drawMatches(a.gray, res.features0.keypoints, a.detections, b.gray,
-                      res.features1.keypoints, b.detections, res.matches, res.pose.inliers, classes);
+      const cv::Mat canvas = drawMatches(a.gray, res.features0.keypoints, a.detections, b.gray,
+                                         res.features1.keypoints, b.detections, res.matches,
+                                         res.pose.inliers, classes);
       writeImageAtomic(job.out_dir / "draw" / (sanitize(name_a) + "__" + sanitize(name_b) + ".png"),
                        canvas);
     }

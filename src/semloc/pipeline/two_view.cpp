@@ -36,6 +36,24 @@ void TwoViewOptions::Check() const {
 
 namespace {
 
+// Drops keypoints with no label. Detectors refine positions to sub-pixel accuracy, so a keypoint
+// detected in a masked pixel can still end up a fraction of a pixel outside its box.
+void keepLabelled(Features& f, std::vector<LabelSet>& labels) {
+  std::vector<cv::KeyPoint> kps;
+  cv::Mat desc;
+  std::vector<LabelSet> kept;
+  for (size_t i = 0; i < labels.size(); ++i) {
+    if (!labels[i]) continue;
+    kps.push_back(f.keypoints[i]);
+    desc.push_back(f.descriptors.row(static_cast<int>(i)));
+    kept.push_back(labels[i]);
+  }
+  if (desc.empty()) desc = cv::Mat(0, f.descriptors.cols, f.descriptors.type());
+  f.keypoints = std::move(kps);
+  f.descriptors = desc;
+  labels = std::move(kept);
+}
+
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -59,6 +77,10 @@ TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const Cla
   r.features1 = extractor->extract(b.gray, mask_b);
   r.labels0 = labelKeypoints(r.features0.keypoints, a.detections, class_filter);
   r.labels1 = labelKeypoints(r.features1.keypoints, b.detections, class_filter);
+  if (masked) {
+    keepLabelled(r.features0, r.labels0);
+    keepLabelled(r.features1, r.labels1);
+  }
   r.ms_features = msSince(t0);
 
   t0 = std::chrono::steady_clock::now();
@@ -72,10 +94,10 @@ TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const Cla
                                      options.matcher);
       break;
     case TwoViewMode::kPost:
-      r.matches = filterClassConsistent(
-          matchDescriptors(r.features0.descriptors, r.features1.descriptors, r.features0.norm,
-                           options.matcher),
-          r.labels0, r.labels1);
+      r.matches =
+          filterClassConsistent(matchDescriptors(r.features0.descriptors, r.features1.descriptors,
+                                                 r.features0.norm, options.matcher),
+                                r.labels0, r.labels1);
       break;
   }
   r.ms_matching = msSince(t0);

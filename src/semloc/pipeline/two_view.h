@@ -31,14 +31,14 @@ struct TwoViewOptions {
   MatcherOptions matcher;
   RelativePoseOptions pose;
   CorrectMatchOptions correct;
-  double accurate_rotation_deg = 5.0;   // "accurate": rotation error below this ...
-  double accurate_heading_deg = 30.0;   // ... and heading error below this
+  double accurate_rotation_deg = 5.0;  // "accurate": rotation error below this ...
+  double accurate_heading_deg = 30.0;  // ... and heading error below this
 
   void Check() const;
 };
 
 struct TwoViewImage {
-  cv::Mat gray;                      // 8-bit grayscale
+  cv::Mat gray;                       // 8-bit grayscale
   std::vector<Detection> detections;  // clipped to the image
   Camera camera;
 };
@@ -46,7 +46,7 @@ struct TwoViewImage {
 struct TwoViewResult {
   Features features0, features1;
   std::vector<LabelSet> labels0, labels1;
-  std::vector<cv::DMatch> matches;  // queryIdx -> features0, trainIdx -> features1
+  std::vector<cv::DMatch> matches;      // queryIdx -> features0, trainIdx -> features1
   std::vector<Eigen::Vector2d> x0, x1;  // normalised undistorted coordinates of the matches
   RelativePoseResult pose;
   double ms_features = 0, ms_matching = 0, ms_pose = 0;

@@ -5,18 +5,18 @@
 namespace semloc {
 
 cv::Scalar classColor(int class_id) {
-  static const cv::Scalar kPalette[] = {
-      {255, 191, 0},  {0, 215, 255},  {255, 255, 255}, {180, 105, 255}, {0, 165, 255},
-      {255, 0, 255},  {60, 20, 220},  {147, 20, 255},  {0, 255, 127},   {255, 144, 30},
-      {128, 128, 240}, {0, 128, 128}};
+  static const cv::Scalar kPalette[] = {{255, 191, 0},   {0, 215, 255},   {255, 255, 255},
+                                        {180, 105, 255}, {0, 165, 255},   {255, 0, 255},
+                                        {60, 20, 220},   {147, 20, 255},  {0, 255, 127},
+                                        {255, 144, 30},  {128, 128, 240}, {0, 128, 128}};
   return kPalette[static_cast<size_t>(class_id) % std::size(kPalette)];
 }
 
-void drawDetections(cv::Mat& bgr, const std::vector<Detection>& detections,
-                    const ClassSet& classes, cv::Point offset) {
+void drawDetections(cv::Mat& bgr, const std::vector<Detection>& detections, const ClassSet& classes,
+                    cv::Point offset) {
   for (const auto& d : detections) {
-    const cv::Rect r(cvRound(d.box.x) + offset.x, cvRound(d.box.y) + offset.y,
-                     cvRound(d.box.width), cvRound(d.box.height));
+    const cv::Rect r(cvRound(d.box.x) + offset.x, cvRound(d.box.y) + offset.y, cvRound(d.box.width),
+                     cvRound(d.box.height));
     const cv::Scalar color = classColor(d.class_id);
     cv::rectangle(bgr, r, color, 2);
     const SemanticClass* c = classes.findById(d.class_id);

@@ -12,8 +12,8 @@ namespace semloc {
 cv::Scalar classColor(int class_id);
 
 // Draws boxes (class colours, with names) onto a BGR image.
-void drawDetections(cv::Mat& bgr, const std::vector<Detection>& detections,
-                    const ClassSet& classes, cv::Point offset = {0, 0});
+void drawDetections(cv::Mat& bgr, const std::vector<Detection>& detections, const ClassSet& classes,
+                    cv::Point offset = {0, 0});
 
 // Both images side by side (a left, b right), boxes in class colours, inlier matches in green
 // and outliers in red. `inliers` may be empty (all drawn as inliers).

@@ -14,8 +14,7 @@ ClassSet::ClassSet(std::vector<SemanticClass> classes) : classes_(std::move(clas
   for (const auto& c : classes_) {
     if (c.name.empty()) throw InputError("class with an empty name");
     if (c.id < 0 || c.id > kMaxClassId)
-      throw InputError("class '" + c.name + "': id " + std::to_string(c.id) +
-                       " outside [0, 63]");
+      throw InputError("class '" + c.name + "': id " + std::to_string(c.id) + " outside [0, 63]");
     if (!names.insert(c.name).second) throw InputError("duplicate class name '" + c.name + "'");
     if (!ids.insert(c.id).second)
       throw InputError("duplicate class id " + std::to_string(c.id) + " ('" + c.name + "')");

@@ -15,11 +15,18 @@ const std::vector<Detection>& DetectionSet::find(const std::string& key) const {
   const std::string bare = std::filesystem::path(key).filename().string();
   it = images.find(bare);
   if (it != images.end()) return it->second;
+  // A bare name asked of a file keyed by relative paths ("gray/1.png").
+  for (const auto& [k, dets] : images)
+    if (std::filesystem::path(k).filename() == bare) return dets;
   return kEmpty;
 }
 
 bool DetectionSet::contains(const std::string& key) const {
-  return images.count(key) || images.count(std::filesystem::path(key).filename().string());
+  if (images.count(key)) return true;
+  const auto bare = std::filesystem::path(key).filename();
+  for (const auto& [k, dets] : images)
+    if (k == bare.string() || std::filesystem::path(k).filename() == bare) return true;
+  return false;
 }
 
 DetectionSet loadDetections(const std::filesystem::path& path, const ClassSet* classes) {

@@ -31,7 +31,8 @@ struct DetectionSet {
   nlohmann::json meta = nlohmann::json::object();
   std::map<std::string, std::vector<Detection>> images;
 
-  // Detections of an image by key; also tries the bare file name. Empty when absent.
+  // Detections of an image by key; also tries its bare file name and stored keys with the same
+  // file name ("1.png" finds "gray/1.png"). Empty when absent.
   const std::vector<Detection>& find(const std::string& key) const;
   bool contains(const std::string& key) const;
 };

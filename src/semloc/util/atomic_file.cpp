@@ -51,7 +51,8 @@ void writeImageAtomic(const fs::path& path, const cv::Mat& image) {
     throw InputError(path.string() + ": cannot encode image: " + e.what());
   }
   if (!ok) throw InputError(path.string() + ": cannot encode image");
-  writeFileAtomic(path, std::string_view(reinterpret_cast<const char*>(buffer.data()), buffer.size()));
+  writeFileAtomic(path,
+                  std::string_view(reinterpret_cast<const char*>(buffer.data()), buffer.size()));
 }
 
 std::string readFile(const fs::path& path) {

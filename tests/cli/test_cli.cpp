@@ -1,0 +1,145 @@
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "semloc/util/atomic_file.h"
+#include "support/synthetic_pairs.h"
+#include "support/test_paths.h"
+
+namespace semloc {
+namespace {
+
+struct RunResult {
+  int code = -1;
+  std::string output;  // stdout and stderr
+};
+
+RunResult runCli(const std::string& args) {
+  const std::string cmd = std::string(SEMLOC_CLI) + " " + args + " 2>&1";
+  RunResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(Cli, HelpListsSubcommandsAndVersion) {
+  const auto help = runCli("--help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.output.find("relpose"), std::string::npos);
+  EXPECT_NE(help.output.find("version"), std::string::npos);
+  const auto v = runCli("version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_EQ(v.output.rfind("semloc ", 0), 0u) << v.output;
+}
+
+class CliBadInput : public ::testing::Test {
+ protected:
+  void SetUp() override { test::writeSyntheticPairs(tmp.path()); }
+  std::string base() const {
+    return "relpose --images " + (tmp / "images").string() + " --camera " +
+           (tmp / "camera.json").string() + " --out " + (tmp / "out").string() + " ";
+  }
+  test::TempDir tmp;
+};
+
+TEST_F(CliBadInput, MissingImage) {
+  const auto r = runCli(base() + "--pair 0.png nothere.png");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("nothere.png: no such file"), std::string::npos) << r.output;
+}
+
+TEST_F(CliBadInput, CorruptImage) {
+  std::ofstream(tmp / "images" / "bad.png") << "not a png";
+  const auto r = runCli(base() + "--pair 0.png bad.png");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("bad.png: not a readable image"), std::string::npos) << r.output;
+}
+
+TEST_F(CliBadInput, CorruptDetectionsJson) {
+  std::ofstream(tmp / "det.json") << "{\"images\": {\"0.png\": [";
+  const auto r =
+      runCli(base() + "--pair 0.png 1.png --mode post --detections " + (tmp / "det.json").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("det.json: invalid JSON"), std::string::npos) << r.output;
+}
+
+TEST_F(CliBadInput, UnknownClass) {
+  std::ofstream(tmp / "det.json")
+      << R"({"images": {"0.png": [{"class": "spaceship", "box": [1, 1, 20, 20]}], "1.png": []}})";
+  const auto r =
+      runCli(base() + "--pair 0.png 1.png --mode pre --detections " + (tmp / "det.json").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown class 'spaceship'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("'0.png' entry 0"), std::string::npos) << r.output;
+}
+
+TEST_F(CliBadInput, NanPoseAndBadOptions) {
+  std::ofstream(tmp / "poses_nan.txt") << "0.png 0 0 nan 0 0 0 1\n1.png 0 0 0 0 0 0 1\n";
+  auto r = runCli(base() + "--pair 0.png 1.png --poses " + (tmp / "poses_nan.txt").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("poses_nan.txt:1"), std::string::npos) << r.output;
+  r = runCli(base() + "--pair 0.png 1.png --mode sideways");
+  EXPECT_EQ(r.code, 2) << r.output;
+  r = runCli(base() + "--pair 0.png 1.png --ratio 3");
+  EXPECT_EQ(r.code, 2) << r.output;
+  r = runCli(base() + "--pair 0.png 1.png --mode pre");  // needs detections
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "out" / "summary.json"));
+}
+
+// All three modes end to end on the synthetic pair set with ground truth. With all classes the
+// moved cargo bag's matches are class-consistent (and consistently wrong); restricted to static
+// classes the semantic modes keep only matches on static objects.
+TEST_F(CliBadInput, RelposeAllModesOnSyntheticPairs) {
+  std::map<std::string, nlohmann::json> summaries;
+  for (const std::string mode :
+       {"baseline", "pre", "post", "pre --static-only", "post --static-only"}) {
+    std::string name = mode.substr(0, mode.find(' '));
+    if (mode.find("static") != std::string::npos) name += "_static";
+    const auto out = tmp / ("out_" + name);
+    const auto r = runCli(
+        "relpose --images " + (tmp / "images").string() + " --camera " +
+        (tmp / "camera.json").string() + " --pairs " + (tmp / "pairs.txt").string() + " --poses " +
+        (tmp / "poses.txt").string() + " --detections " + (tmp / "detections.json").string() +
+        " --mode " + mode + " --draw --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("accurate rate"), std::string::npos) << r.output;
+    std::cout << "[" << mode << "]\n" << r.output;
+    const auto j = nlohmann::json::parse(readFile(out / "summary.json"));
+    summaries[name] = j;
+    EXPECT_EQ(j["pairs"], 6);
+    EXPECT_EQ(j["translation"]["pairs"], 5);
+    EXPECT_EQ(j["rotation_only"]["pairs"], 1);
+    EXPECT_TRUE(std::filesystem::exists(out / "pairs.csv"));
+    EXPECT_TRUE(std::filesystem::exists(out / "draw" / "0__1.png"));
+  }
+  for (const std::string name : {"baseline", "pre_static", "post_static"}) {
+    const auto& t = summaries[name]["translation"];
+    EXPECT_EQ(t["estimated"], 5) << name;
+    // Matches on three small objects constrain the heading less well than a whole wall: one of
+    // five pairs may miss the 30 deg heading bound in the semantic modes.
+    EXPECT_GE(t["accurate"].get<int>(), name == "baseline" ? 5 : 4) << name;
+    EXPECT_LT(t["median_rotation_deg"].get<double>(), 1.0) << name;
+    EXPECT_LT(t["median_heading_deg"].get<double>(), 10.0) << name;
+  }
+  const auto ratio = [&](const std::string& n) {
+    return summaries[n]["translation"]["mean_correct_ratio"].get<double>();
+  };
+  EXPECT_LT(summaries["post"]["mean_matches"].get<double>(),
+            summaries["baseline"]["mean_matches"].get<double>());
+  // Static-only filtering removes the bag's wrong matches: a higher share of correct matches.
+  EXPECT_GT(ratio("post_static"), ratio("baseline"));
+  EXPECT_GT(ratio("pre_static"), ratio("baseline"));
+  EXPECT_GT(ratio("post_static"), ratio("post"));
+}
+
+}  // namespace
+}  // namespace semloc
