@@ -40,6 +40,7 @@ void runRelpose(const RelposeArgs& a) {
   job.options.matcher.ratio = a.ratio;
   job.options.matcher.mutual = a.mutual;
   job.options.matcher.seed = a.seed;
+  job.options.pose.seed = a.seed;
   job.options.pose.threshold_px = a.threshold_px;
   job.out_dir = a.out;
   job.draw = a.draw;
@@ -79,7 +80,8 @@ void registerRelpose(CLI::App& app) {
   cmd->add_flag("--mutual", args->mutual, "Keep only mutual nearest neighbours");
   cmd->add_option("--ransac-px", args->threshold_px, "RANSAC threshold in pixels")
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Seed of the matcher's kd-trees")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed of the kd-trees and the rotation-only RANSAC")
+      ->capture_default_str();
   cmd->add_flag("--draw", args->draw, "Write a PNG of the matches per pair");
   cmd->add_option("--out", args->out, "Output folder")->capture_default_str();
   cmd->callback([args, cmd] {

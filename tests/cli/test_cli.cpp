@@ -40,7 +40,7 @@ TEST(Cli, HelpListsSubcommandsAndVersion) {
   EXPECT_EQ(v.output.rfind("semloc ", 0), 0u) << v.output;
 }
 
-class CliBadInput : public ::testing::Test {
+class CliRelpose : public ::testing::Test {
  protected:
   void SetUp() override { test::writeSyntheticPairs(tmp.path()); }
   std::string base() const {
@@ -50,20 +50,20 @@ class CliBadInput : public ::testing::Test {
   test::TempDir tmp;
 };
 
-TEST_F(CliBadInput, MissingImage) {
+TEST_F(CliRelpose, MissingImage) {
   const auto r = runCli(base() + "--pair 0.png nothere.png");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("nothere.png: no such file"), std::string::npos) << r.output;
 }
 
-TEST_F(CliBadInput, CorruptImage) {
+TEST_F(CliRelpose, CorruptImage) {
   std::ofstream(tmp / "images" / "bad.png") << "not a png";
   const auto r = runCli(base() + "--pair 0.png bad.png");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("bad.png: not a readable image"), std::string::npos) << r.output;
 }
 
-TEST_F(CliBadInput, CorruptDetectionsJson) {
+TEST_F(CliRelpose, CorruptDetectionsJson) {
   std::ofstream(tmp / "det.json") << "{\"images\": {\"0.png\": [";
   const auto r =
       runCli(base() + "--pair 0.png 1.png --mode post --detections " + (tmp / "det.json").string());
@@ -71,7 +71,7 @@ TEST_F(CliBadInput, CorruptDetectionsJson) {
   EXPECT_NE(r.output.find("det.json: invalid JSON"), std::string::npos) << r.output;
 }
 
-TEST_F(CliBadInput, UnknownClass) {
+TEST_F(CliRelpose, UnknownClass) {
   std::ofstream(tmp / "det.json")
       << R"({"images": {"0.png": [{"class": "spaceship", "box": [1, 1, 20, 20]}], "1.png": []}})";
   const auto r =
@@ -81,7 +81,7 @@ TEST_F(CliBadInput, UnknownClass) {
   EXPECT_NE(r.output.find("'0.png' entry 0"), std::string::npos) << r.output;
 }
 
-TEST_F(CliBadInput, NanPoseAndBadOptions) {
+TEST_F(CliRelpose, NanPoseAndBadOptions) {
   std::ofstream(tmp / "poses_nan.txt") << "0.png 0 0 nan 0 0 0 1\n1.png 0 0 0 0 0 0 1\n";
   auto r = runCli(base() + "--pair 0.png 1.png --poses " + (tmp / "poses_nan.txt").string());
   EXPECT_EQ(r.code, 2) << r.output;
@@ -98,7 +98,7 @@ TEST_F(CliBadInput, NanPoseAndBadOptions) {
 // All three modes end to end on the synthetic pair set with ground truth. With all classes the
 // moved cargo bag's matches are class-consistent (and consistently wrong); restricted to static
 // classes the semantic modes keep only matches on static objects.
-TEST_F(CliBadInput, RelposeAllModesOnSyntheticPairs) {
+TEST_F(CliRelpose, RelposeAllModesOnSyntheticPairs) {
   std::map<std::string, nlohmann::json> summaries;
   for (const std::string mode :
        {"baseline", "pre", "post", "pre --static-only", "post --static-only"}) {

@@ -126,3 +126,33 @@ TEST(CorrectMatches, RotationOnlyPairsUseTransferError) {
 
 }  // namespace
 }  // namespace semloc
+
+namespace semloc {
+namespace {
+
+TEST(RelativePose, PureRotationFallsBackToRotationOnlyModel) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::normal_distribution<double> noise(0, 0.3 / 600);
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.15, Eigen::Vector3d(0.2, 1, 0.1).normalized()).matrix();
+  std::vector<Eigen::Vector2d> x0, x1;
+  for (int i = 0; i < 300; ++i) {
+    const double depth = 4 + 2 * u(rng);
+    const Eigen::Vector3d X(u(rng) * depth, u(rng) * depth, depth);
+    x0.push_back(X.hnormalized() + Eigen::Vector2d(noise(rng), noise(rng)));
+    x1.push_back((R * X).hnormalized() + Eigen::Vector2d(noise(rng), noise(rng)));
+    if (i % 4 == 0) x1.back() = Eigen::Vector2d(u(rng), u(rng));
+  }
+  const auto r = estimateRelativePose(x0, x1, 600.0, {});
+  ASSERT_TRUE(r.success);
+  EXPECT_TRUE(r.rotation_only);
+  EXPECT_LT(rotationErrorDeg(r.R, R), 0.1);
+  EXPECT_GT(r.num_inliers, 200);
+  // With a real baseline the fallback stays out of the way.
+  const Scene s = randomScene(100, 3);
+  EXPECT_FALSE(estimateRelativePose(s.x0, s.x1, 500.0, {}).rotation_only);
+}
+
+}  // namespace
+}  // namespace semloc

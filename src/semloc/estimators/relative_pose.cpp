@@ -5,6 +5,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
+#include "semloc/estimators/rotation_only.h"
 #include "semloc/geometry/pose.h"
 #include "semloc/util/error.h"
 
@@ -109,6 +110,10 @@ void RelativePoseOptions::Check() const {
   require(confidence > 0 && confidence < 1, "relative pose: confidence must be in (0, 1)");
   require(max_iterations > 0, "relative pose: max_iterations must be > 0");
   require(min_matches >= 5, "relative pose: min_matches must be >= 5");
+  require(cheirality_min_share >= 0 && cheirality_min_share <= 1,
+          "relative pose: cheirality_min_share must be in [0, 1]");
+  require(rotation_only_support > 0 && rotation_only_support <= 1,
+          "relative pose: rotation_only_support must be in (0, 1]");
 }
 
 RelativePoseResult estimateRelativePose(const std::vector<Eigen::Vector2d>& x0,
@@ -139,6 +144,22 @@ RelativePoseResult estimateRelativePose(const std::vector<Eigen::Vector2d>& x0,
   cv::Mat R, t;
   cv::Mat pose_mask = mask.clone();
   const int good = cv::recoverPose(E, p0, p1, cv::Mat::eye(3, 3, CV_64F), R, t, pose_mask);
+  const int ransac_inliers = cv::countNonZero(mask);
+  if (good < options.cheirality_min_share * ransac_inliers) {
+    const RotationEstimate rot =
+        estimateRotationOnly(x0, x1, options.threshold_px / mean_focal, 1000, options.seed);
+    if (rot.success && rot.num_inliers >= options.rotation_only_support * ransac_inliers &&
+        rot.num_inliers >= options.min_matches) {
+      r.success = true;
+      r.rotation_only = true;
+      r.R = rot.R;
+      r.t.setZero();
+      r.E.setZero();
+      r.inliers = rot.inliers;
+      r.num_inliers = rot.num_inliers;
+      return r;
+    }
+  }
   if (good <= 0) return r;
   cv::cv2eigen(R, r.R);
   Eigen::Vector3d tv;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 namespace semloc {
@@ -11,6 +12,12 @@ struct RelativePoseOptions {
   int max_iterations = 10000;
   int min_matches = 5;    // fewer: no estimate
   int refine_rounds = 2;  // Sampson-error refinement of R, t on the inliers, then re-scoring
+  // Pure rotation (no baseline) makes the five-point cheirality check fail: when fewer than
+  // this share of the E inliers pass it, a rotation-only model is tried and taken when it
+  // explains at least rotation_only_support of them (t is then zero, rotation_only true).
+  double cheirality_min_share = 0.5;
+  double rotation_only_support = 0.9;
+  uint64_t seed = 0;  // rotation-only RANSAC
 
   void Check() const;
 };
@@ -18,7 +25,8 @@ struct RelativePoseOptions {
 struct RelativePoseResult {
   bool success = false;
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // x1 = R x0 + t (camera 0 -> camera 1)
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();      // unit norm
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();      // unit norm; zero when rotation_only
+  bool rotation_only = false;                       // the pair was explained by a pure rotation
   Eigen::Matrix3d E = Eigen::Matrix3d::Zero();
   std::vector<char> inliers;  // per correspondence
   int num_inliers = 0;

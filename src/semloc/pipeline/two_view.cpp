@@ -128,7 +128,8 @@ TwoViewEvaluation evaluateTwoView(const TwoViewResult& result, const Camera& cam
   if (e.estimated) {
     const auto err = relativePoseErrors(result.pose.R, result.pose.t, T_c1_c0);
     e.rotation_deg = err.rotation_deg;
-    e.heading_deg = e.rotation_only ? 0.0 : err.heading_deg;
+    // A rotation-only estimate of a pair with a baseline has no heading: count it as the worst.
+    e.heading_deg = e.rotation_only ? 0.0 : (result.pose.rotation_only ? 90.0 : err.heading_deg);
     e.accurate = e.rotation_deg < options.accurate_rotation_deg &&
                  (e.rotation_only || e.heading_deg < options.accurate_heading_deg);
   }
