@@ -143,3 +143,26 @@ TEST_F(CliRelpose, RelposeAllModesOnSyntheticPairs) {
 
 }  // namespace
 }  // namespace semloc
+
+namespace semloc {
+namespace {
+
+TEST(CliEval, PrintsSuccessRateAndWritesFiles) {
+  test::TempDir tmp;
+  std::ofstream(tmp / "gt.txt") << "100 0 0 0 0 0 0 1\n200 1 0 0 0 0 0 1\n300 2 0 0 0 0 0 1\n";
+  std::ofstream(tmp / "est.txt") << "100 0 0 0 0 0 0 1\n200 1.5 0 0 0 0 0 1\n";
+  const auto r = runCli("eval --estimate " + (tmp / "est.txt").string() + " --groundtruth " +
+                        (tmp / "gt.txt").string() + " --out " + (tmp / "ev").string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("success rate: 0.333"), std::string::npos) << r.output;
+  const auto j = nlohmann::json::parse(readFile(tmp / "ev" / "eval.json"));
+  EXPECT_EQ(j["missing"], 1);
+  EXPECT_DOUBLE_EQ(j["ape_m"]["max"].get<double>(), 0.5);
+  const auto bad = runCli("eval --estimate " + (tmp / "nothere.txt").string() + " --groundtruth " +
+                          (tmp / "gt.txt").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("nothere.txt: no such file"), std::string::npos) << bad.output;
+}
+
+}  // namespace
+}  // namespace semloc

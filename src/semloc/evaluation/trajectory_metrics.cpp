@@ -1,0 +1,204 @@
+#include "semloc/evaluation/trajectory_metrics.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include "semloc/util/error.h"
+
+namespace semloc {
+
+Alignment alignmentFromName(const std::string& name) {
+  if (name == "none") return Alignment::kNone;
+  if (name == "se3") return Alignment::kSe3;
+  if (name == "sim3") return Alignment::kSim3;
+  throw OptionError("unknown alignment '" + name + "' (expected none, se3 or sim3)");
+}
+
+std::string alignmentName(Alignment a) {
+  switch (a) {
+    case Alignment::kNone:
+      return "none";
+    case Alignment::kSe3:
+      return "se3";
+    case Alignment::kSim3:
+      return "sim3";
+  }
+  return "?";
+}
+
+void TrajectoryEvalOptions::Check() const {
+  require(max_time_diff_ns >= 0, "evaluation: time tolerance must be >= 0");
+  require(success_position_m > 0 && success_rotation_deg > 0,
+          "evaluation: success bounds must be > 0");
+}
+
+ErrorStats ErrorStats::of(std::vector<double> v) {
+  ErrorStats s;
+  s.count = static_cast<int>(v.size());
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  s.min = v.front();
+  s.max = v.back();
+  s.median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  double sum = 0, sq = 0;
+  for (double x : v) {
+    sum += x;
+    sq += x * x;
+  }
+  s.mean = sum / n;
+  s.rmse = std::sqrt(sq / n);
+  double var = 0;
+  for (double x : v) var += (x - s.mean) * (x - s.mean);
+  s.std = std::sqrt(var / n);
+  return s;
+}
+
+nlohmann::json ErrorStats::toJson() const {
+  return {{"count", count}, {"max", max}, {"median", median}, {"rmse", rmse},
+          {"mean", mean},   {"std", std}, {"min", min}};
+}
+
+TrajectoryEvaluation evaluateTrajectory(const Trajectory& estimate, const Trajectory& groundtruth,
+                                        const TrajectoryEvalOptions& options) {
+  options.Check();
+  if (groundtruth.empty()) throw InputError("evaluation: the ground truth is empty");
+  for (const auto* traj : {&estimate, &groundtruth})
+    for (const auto& p : *traj)
+      if (!p.T_world_cam.matrix().allFinite())
+        throw InputError("evaluation: non-finite pose at timestamp " +
+                         std::to_string(p.timestamp_ns));
+  TrajectoryEvaluation ev;
+  ev.groundtruth_frames = static_cast<int>(groundtruth.size());
+  ev.estimated_frames = static_cast<int>(estimate.size());
+
+  // Association: each ground-truth frame takes the nearest unused estimate within tolerance.
+  std::multimap<int64_t, size_t> by_time;
+  for (size_t i = 0; i < estimate.size(); ++i) by_time.emplace(estimate[i].timestamp_ns, i);
+  std::vector<size_t> gt_order(groundtruth.size());
+  for (size_t i = 0; i < gt_order.size(); ++i) gt_order[i] = i;
+  std::stable_sort(gt_order.begin(), gt_order.end(), [&](size_t a, size_t b) {
+    return groundtruth[a].timestamp_ns < groundtruth[b].timestamp_ns;
+  });
+  std::vector<long> match(groundtruth.size(), -1);
+  for (size_t g : gt_order) {
+    const int64_t t = groundtruth[g].timestamp_ns;
+    auto best = by_time.end();
+    int64_t best_dt = options.max_time_diff_ns + 1;
+    for (auto it = by_time.lower_bound(t - options.max_time_diff_ns);
+         it != by_time.end() && it->first <= t + options.max_time_diff_ns; ++it) {
+      const int64_t dt = std::llabs(it->first - t);
+      if (dt < best_dt) {
+        best_dt = dt;
+        best = it;
+      }
+    }
+    if (best != by_time.end()) {
+      match[g] = static_cast<long>(best->second);
+      by_time.erase(best);
+    }
+  }
+
+  // Optional alignment of the estimate onto the ground truth (camera centres).
+  Eigen::Matrix4d A = Eigen::Matrix4d::Identity();
+  if (options.align != Alignment::kNone) {
+    std::vector<size_t> pairs;
+    for (size_t g = 0; g < groundtruth.size(); ++g)
+      if (match[g] >= 0) pairs.push_back(g);
+    if (pairs.size() < 3)
+      throw InputError("evaluation: alignment needs at least 3 associated frames");
+    Eigen::Matrix3Xd src(3, pairs.size()), dst(3, pairs.size());
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      src.col(k) = estimate[match[pairs[k]]].T_world_cam.translation();
+      dst.col(k) = groundtruth[pairs[k]].T_world_cam.translation();
+    }
+    A = Eigen::umeyama(src, dst, options.align == Alignment::kSim3);
+  }
+  ev.alignment = A;
+  ev.alignment_scale = std::cbrt(A.topLeftCorner<3, 3>().determinant());
+  const Eigen::Matrix3d A_rot = A.topLeftCorner<3, 3>() / ev.alignment_scale;
+
+  std::vector<double> ape, are;
+  for (size_t g : gt_order) {
+    FrameError f;
+    f.timestamp_ns = groundtruth[g].timestamp_ns;
+    if (match[g] >= 0) {
+      const Rigid3& E = estimate[match[g]].T_world_cam;
+      const Rigid3& G = groundtruth[g].T_world_cam;
+      const Eigen::Vector3d c =
+          A.topLeftCorner<3, 3>() * E.translation() + A.topRightCorner<3, 1>();
+      const Eigen::Matrix3d R = A_rot * E.linear();
+      f.estimated = true;
+      f.position_m = (c - G.translation()).norm();
+      f.rotation_deg = rotationErrorDeg(R, G.linear());
+      // "Within" the bounds, inclusive; the 1e-9 absorbs rounding, so that a rotation of
+      // exactly 5 deg counts as within 5 deg.
+      f.success = f.position_m <= options.success_position_m + 1e-9 &&
+                  f.rotation_deg <= options.success_rotation_deg + 1e-9;
+      ape.push_back(f.position_m);
+      are.push_back(f.rotation_deg);
+      ++ev.associated;
+      ev.successes += f.success;
+    } else {
+      ++ev.missing;
+    }
+    ev.frames.push_back(f);
+  }
+  ev.ape_m = ErrorStats::of(ape);
+  ev.are_deg = ErrorStats::of(are);
+  ev.success_rate = static_cast<double>(ev.successes) / ev.groundtruth_frames;
+  return ev;
+}
+
+nlohmann::json TrajectoryEvaluation::toJson() const {
+  nlohmann::json align = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r)
+    align.push_back({alignment(r, 0), alignment(r, 1), alignment(r, 2), alignment(r, 3)});
+  return {{"groundtruth_frames", groundtruth_frames},
+          {"estimated_frames", estimated_frames},
+          {"associated", associated},
+          {"missing", missing},
+          {"successes", successes},
+          {"success_rate", success_rate},
+          {"ape_m", ape_m.toJson()},
+          {"are_deg", are_deg.toJson()},
+          {"alignment", align},
+          {"alignment_scale", alignment_scale}};
+}
+
+std::string TrajectoryEvaluation::toText() const {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(4);
+  o << "frames: ground truth " << groundtruth_frames << ", estimated " << estimated_frames
+    << ", associated " << associated << ", missing " << missing << "\n";
+  o << "          max       median    rmse      mean      std       min\n";
+  for (const auto& [name, s] :
+       {std::pair<const char*, const ErrorStats&>{"APE m  ", ape_m}, {"ARE deg", are_deg}}) {
+    o << name << "   " << std::setw(9) << s.max << " " << std::setw(9) << s.median << " "
+      << std::setw(9) << s.rmse << " " << std::setw(9) << s.mean << " " << std::setw(9) << s.std
+      << " " << std::setw(9) << s.min << "\n";
+  }
+  o << std::setprecision(3) << "success rate: " << success_rate << "\n";
+  return o.str();
+}
+
+std::string TrajectoryEvaluation::framesCsv() const {
+  std::ostringstream o;
+  o << std::setprecision(10);
+  o << "timestamp_ns,estimated,position_error_m,rotation_error_deg,success\n";
+  for (const auto& f : frames) {
+    o << f.timestamp_ns << ',' << int(f.estimated) << ',';
+    if (f.estimated)
+      o << f.position_m << ',' << f.rotation_deg;
+    else
+      o << "nan,nan";
+    o << ',' << int(f.success) << '\n';
+  }
+  return o.str();
+}
+
+}  // namespace semloc
