@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "semloc/evaluation/error_stats.h"
 #include "semloc/io/trajectory.h"
 
 namespace semloc {
@@ -19,14 +20,6 @@ struct TrajectoryEvalOptions {
   double success_rotation_deg = 5.0;
 
   void Check() const;
-};
-
-// max, median, RMSE (the paper's), also mean, std and min; zeros when count == 0.
-struct ErrorStats {
-  int count = 0;
-  double max = 0, median = 0, rmse = 0, mean = 0, std = 0, min = 0;
-  static ErrorStats of(std::vector<double> values);
-  nlohmann::json toJson() const;
 };
 
 struct FrameError {

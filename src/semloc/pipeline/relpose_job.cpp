@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "semloc/evaluation/error_stats.h"
 #include "semloc/io/calibration.h"
 #include "semloc/io/image.h"
 #include "semloc/io/trajectory.h"
@@ -96,20 +97,6 @@ class PoseLookup {
   std::map<std::string, int64_t> time_of_;
 };
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double mean(const std::vector<double>& v) {
-  if (v.empty()) return 0;
-  double s = 0;
-  for (double x : v) s += x;
-  return s / v.size();
-}
-
 RelposeGroupStats groupStats(const std::vector<RelposePairRecord>& records, bool rotation_only) {
   RelposeGroupStats g;
   std::vector<double> rot, head, ratio;
@@ -123,11 +110,12 @@ RelposeGroupStats groupStats(const std::vector<RelposePairRecord>& records, bool
     rot.push_back(r.eval.rotation_deg);
     if (!rotation_only) head.push_back(r.eval.heading_deg);
   }
-  g.mean_rotation_deg = mean(rot);
-  g.median_rotation_deg = median(rot);
-  g.mean_heading_deg = mean(head);
-  g.median_heading_deg = median(head);
-  g.mean_correct_ratio = mean(ratio);
+  const ErrorStats r = ErrorStats::of(rot), h = ErrorStats::of(head);
+  g.mean_rotation_deg = r.mean;
+  g.median_rotation_deg = r.median;
+  g.mean_heading_deg = h.mean;
+  g.median_heading_deg = h.median;
+  g.mean_correct_ratio = ErrorStats::of(ratio).mean;
   return g;
 }
 
@@ -343,8 +331,8 @@ RelposeSummary runRelposeJob(const RelposeJob& job,
     inl.push_back(r.inliers);
     summary.estimated += r.eval.estimated;
   }
-  summary.mean_matches = mean(m);
-  summary.mean_inliers = mean(inl);
+  summary.mean_matches = ErrorStats::of(m).mean;
+  summary.mean_inliers = ErrorStats::of(inl).mean;
   summary.has_groundtruth = poses.has_value();
   if (summary.has_groundtruth) {
     summary.translation = groupStats(summary.records, false);
