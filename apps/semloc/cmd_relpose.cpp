@@ -63,7 +63,9 @@ void registerRelpose(CLI::App& app) {
   auto* pair = cmd->add_option("--pair", args->pair, "One pair: IMAGE_A IMAGE_B")->expected(2);
   pairs->excludes(pair);
   cmd->add_option("--images", args->images, "Folder the image names are relative to")->required();
-  cmd->add_option("--detections", args->detections, "Detections JSON (needed by pre/post)");
+  cmd->add_option(
+      "--detections", args->detections,
+      "Detections JSON, or a folder of YOLO label files <stem>.txt (needed by pre/post)");
   cmd->add_option(
       "--poses", args->poses,
       "Ground-truth poses: TUM trajectory (with gray.txt) or 'name tx ty tz qx qy qz qw'");

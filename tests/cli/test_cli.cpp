@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "semloc/semantic/detections.h"
 #include "semloc/util/atomic_file.h"
 #include "support/synthetic_pairs.h"
 #include "support/test_paths.h"
@@ -162,6 +163,41 @@ TEST(CliEval, PrintsSuccessRateAndWritesFiles) {
                           (tmp / "gt.txt").string());
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.output.find("nothere.txt: no such file"), std::string::npos) << bad.output;
+}
+
+}  // namespace
+}  // namespace semloc
+
+namespace semloc {
+namespace {
+
+// YOLO label files give the same detections as the JSON file, and the same matches.
+TEST(CliRelposeYolo, YoloFolderMatchesJson) {
+  test::TempDir tmp;
+  test::writeSyntheticPairs(tmp.path());
+  const auto dets = loadDetections(tmp / "detections.json");
+  std::filesystem::create_directories(tmp / "yolo");
+  for (const std::string name : {"0.png", "1.png"}) {
+    std::ofstream out(tmp / "yolo" / (name.substr(0, 1) + ".txt"));
+    out.precision(17);
+    for (const auto& d : dets.find(name))
+      out << d.class_id << ' ' << (d.box.x + d.box.width / 2) / 640.0 << ' '
+          << (d.box.y + d.box.height / 2) / 480.0 << ' ' << d.box.width / 640.0 << ' '
+          << d.box.height / 480.0 << '\n';
+  }
+  std::map<std::string, nlohmann::json> s;
+  for (const std::string src : {"detections.json", "yolo"}) {
+    const auto r =
+        runCli("relpose --images " + (tmp / "images").string() + " --camera " +
+               (tmp / "camera.json").string() + " --pair 0.png 1.png --mode post " +
+               "--detections " + (tmp / src).string() + " --out " + (tmp / ("o_" + src)).string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    s[src] = nlohmann::json::parse(readFile(tmp / ("o_" + src) / "summary.json"));
+  }
+  EXPECT_GT(s["yolo"]["per_pair"][0]["matches"].get<int>(), 20);
+  // Box edges round-trip through normalised floats, so a keypoint on an edge may flip.
+  EXPECT_NEAR(s["yolo"]["per_pair"][0]["matches"].get<int>(),
+              s["detections.json"]["per_pair"][0]["matches"].get<int>(), 2);
 }
 
 }  // namespace

@@ -248,10 +248,12 @@ RelposeSummary runRelposeJob(const RelposeJob& job,
   if (job.classes) classes = loadClassSet(*job.classes);
   DetectionSet detections;
   detections.classes = classes;
-  if (job.detections) {
+  std::error_code dir_ec;
+  const bool yolo = job.detections && fs::is_directory(*job.detections, dir_ec);
+  if (job.detections && !yolo) {
     detections = loadDetections(*job.detections, job.classes ? &classes : nullptr);
     classes = detections.classes;
-  } else if (job.options.mode != TwoViewMode::kBaseline) {
+  } else if (!yolo && job.options.mode != TwoViewMode::kBaseline) {
     throw InputError("relpose: mode '" + twoViewModeName(job.options.mode) +
                      "' needs detections (--detections FILE)");
   }
@@ -282,7 +284,13 @@ RelposeSummary runRelposeJob(const RelposeJob& job,
     if (img.gray.cols != camera->width || img.gray.rows != camera->height)
       throw InputError((job.images_dir / name).string() + ": image size differs from the camera");
     img.camera = *camera;
-    if (job.detections) {
+    if (yolo) {
+      // A folder of YOLO label files, <stem>.txt per image; no file means no objects.
+      const fs::path labels = *job.detections / (fs::path(name).stem().string() + ".txt");
+      if (fs::exists(labels, dir_ec))
+        img.detections =
+            clipDetections(readYoloLabels(labels, img.gray.size(), classes), img.gray.size(), name);
+    } else if (job.detections) {
       if (!detections.contains(name))
         throw InputError(job.detections->string() + ": no entry for image '" + name + "'");
       img.detections = clipDetections(detections.find(name), img.gray.size(), name);

@@ -16,10 +16,11 @@ namespace semloc {
 struct RelposeJob {
   std::filesystem::path images_dir;
   std::vector<std::pair<std::string, std::string>> pairs;  // image names relative to images_dir
-  std::optional<std::filesystem::path> detections;  // detections JSON (keys as the pair names)
-  std::optional<std::filesystem::path> poses;       // TUM trajectory or "name pose" file
-  std::optional<std::filesystem::path> camera;      // camera file; else found beside the images
-  std::optional<std::filesystem::path> classes;     // class set JSON; else the detections' own
+  // Detections JSON (keys as the pair names), or a folder of YOLO label files (<stem>.txt).
+  std::optional<std::filesystem::path> detections;
+  std::optional<std::filesystem::path> poses;    // TUM trajectory or "name pose" file
+  std::optional<std::filesystem::path> camera;   // camera file; else found beside the images
+  std::optional<std::filesystem::path> classes;  // class set JSON; else the detections' own
   TwoViewOptions options;
   std::filesystem::path out_dir;
   bool draw = false;  // write <out>/draw/<a>__<b>.png per pair
