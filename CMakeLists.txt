@@ -22,6 +22,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(Ceres REQUIRED)
 
 add_library(semloc_warnings INTERFACE)
 target_compile_options(semloc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow

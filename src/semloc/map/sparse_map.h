@@ -1,0 +1,116 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "semloc/camera/camera.h"
+#include "semloc/features/extractor.h"
+#include "semloc/geometry/pose.h"
+#include "semloc/retrieval/vocab_tree.h"
+#include "semloc/semantic/classes.h"
+#include "semloc/semantic/labels.h"
+
+namespace semloc {
+
+// Version of the map file format (map.proto); files of other versions are refused.
+constexpr uint32_t kMapFormatVersion = 1;
+
+// One keyframe of the map.
+struct MapFrame {
+  std::string name;  // image key as listed (e.g. "gray/1561133532.png")
+  int64_t timestamp_ns = 0;
+  Rigid3 T_world_cam = Rigid3::Identity();  // camera-to-world
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat descriptors;           // one row per keypoint (CV_32F float / CV_8U binary)
+  std::vector<LabelSet> labels;  // per keypoint: classes of the boxes containing it
+  std::vector<int> landmark;     // per keypoint: landmark index, -1 none
+
+  size_t size() const { return keypoints.size(); }
+};
+
+struct Observation {
+  int frame = 0;
+  int keypoint = 0;
+  bool operator==(const Observation&) const = default;
+};
+
+struct Landmark {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // world frame, metres
+  int class_id = -1;                                   // majority class, -1 none
+  float vote_share = 0;          // fraction of observations voting for class_id
+  float reprojection_error = 0;  // mean over observations, pixels
+  std::vector<Observation> observations;
+};
+
+// Bytes of each part of a serialized map (what `semloc map info` prints).
+struct MapSectionBytes {
+  size_t header = 0;  // camera, extractor, classes, build settings, envelope
+  size_t frame_meta = 0, keypoints = 0, descriptors = 0, labels = 0, keypoint_landmarks = 0;
+  size_t landmarks = 0, vocabulary = 0, database = 0;
+  size_t total = 0;
+  nlohmann::json toJson() const;
+};
+
+// A sparse map: keyframes with keypoints, descriptors, labels and their landmarks; triangulated
+// landmarks with class and vote share; a vocabulary tree and its retrieval database over the
+// frames. Once built or loaded it is read-only: every const member is safe to call from many
+// threads at once.
+class SparseMap {
+ public:
+  Camera camera;               // the camera of the keypoints (pixels of the map's images)
+  ExtractorOptions extractor;  // settings the keypoints were extracted with
+  int descriptor_norm = cv::NORM_L2;
+  ClassSet classes = ClassSet::defaultIss();
+  std::vector<MapFrame> frames;
+  std::vector<Landmark> landmarks;
+  VocabularyTree vocabulary;
+  RetrievalDatabase database;  // one BoW vector per frame, same order as frames
+  std::string keep = "all";    // "all" | "static"
+  nlohmann::json build = nlohmann::json::object();  // build settings and statistics
+
+  bool binaryDescriptors() const {
+    return descriptor_norm == cv::NORM_HAMMING || descriptor_norm == cv::NORM_HAMMING2;
+  }
+  size_t numObservations() const;
+  // Top-k frames for a query image's descriptors (the vocabulary's transform + database).
+  std::vector<RetrievalResult> queryFrames(const cv::Mat& descriptors, int k) const;
+  // Recomputes the retrieval database from the frames' descriptors with the vocabulary.
+  void rebuildDatabase();
+  // Landmark counts per class id (-1 = none).
+  std::map<int, size_t> landmarksPerClass() const;
+  // Approximate resident bytes of the in-memory map (keypoints, descriptors, labels, landmarks,
+  // vocabulary, database).
+  size_t memoryBytes() const;
+  // Throws InputError naming `source` unless every index, size and number is consistent.
+  void validate(const std::string& source) const;
+};
+
+// Writes the map atomically (temporary file + rename). Throws InputError.
+void saveMap(const std::filesystem::path& path, const SparseMap& map);
+// Reads and validates a map; throws InputError naming the file and the problem.
+SparseMap loadMap(const std::filesystem::path& path);
+// The serialized bytes (what saveMap writes) and their parser (`source` names the input).
+std::string serializeMap(const SparseMap& map);
+SparseMap parseMap(const std::string& bytes, const std::string& source);
+MapSectionBytes mapSectionBytes(const SparseMap& map);
+
+// A vocabulary alone, so that one vocabulary serves many maps.
+void saveVocabulary(const std::filesystem::path& path, const VocabularyTree& vocabulary);
+VocabularyTree loadVocabulary(const std::filesystem::path& path);
+
+// The semantic map from a full one: keeps keypoints with a label in `class_mask` and landmarks
+// whose class is in it (observations restricted to kept keypoints; landmarks left with fewer
+// than two observations dropped), remaps indices and rebuilds the retrieval database.
+SparseMap pruneMap(const SparseMap& map, uint64_t class_mask, const std::string& keep_name);
+
+// Text summary: frames, landmarks, observations, per-class counts, bytes per section.
+nlohmann::json mapInfo(const SparseMap& map);
+std::string mapInfoText(const SparseMap& map);
+
+}  // namespace semloc
