@@ -104,24 +104,21 @@ Camera fromProto(const proto::CameraData& p, const std::string& source) {
 }
 
 void toProto(const Rigid3& T, proto::Pose* p) {
-  const Eigen::Quaterniond q(T.linear());
-  p->set_tx(T.translation().x());
-  p->set_ty(T.translation().y());
-  p->set_tz(T.translation().z());
-  p->set_qw(q.w());
-  p->set_qx(q.x());
-  p->set_qy(q.y());
-  p->set_qz(q.z());
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) p->add_m(T.matrix()(r, c));
 }
 
 Rigid3 fromProto(const proto::Pose& p, const std::string& where) {
-  const double v[7] = {p.tx(), p.ty(), p.tz(), p.qw(), p.qx(), p.qy(), p.qz()};
-  for (double x : v)
-    if (!finite(x)) throw InputError(where + ": pose not finite");
-  const double n = std::sqrt(p.qw() * p.qw() + p.qx() * p.qx() + p.qy() * p.qy() + p.qz() * p.qz());
-  if (std::abs(n - 1.0) > 1e-6) throw InputError(where + ": pose quaternion not unit");
-  return makeRigid(Eigen::Quaterniond(p.qw(), p.qx(), p.qy(), p.qz()).normalized(),
-                   Eigen::Vector3d(p.tx(), p.ty(), p.tz()));
+  if (p.m_size() != 12) throw InputError(where + ": pose needs 12 values");
+  Rigid3 T = Rigid3::Identity();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) {
+      const double v = p.m(r * 4 + c);
+      if (!finite(v)) throw InputError(where + ": pose not finite");
+      T.matrix()(r, c) = v;
+    }
+  if (!isValidRigid(T, 1e-6)) throw InputError(where + ": pose rotation not orthonormal");
+  return T;
 }
 
 int descriptorBytes(const cv::Mat& d) { return static_cast<int>(d.cols * d.elemSize()); }

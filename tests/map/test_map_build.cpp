@@ -1,0 +1,291 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+
+#include "map/synthetic_scene.h"
+#include "semloc/features/extractor.h"
+#include "semloc/map/map_builder.h"
+#include "semloc/map/sparse_map.h"
+#include "semloc/util/atomic_file.h"
+#include "semloc/util/error.h"
+#include "support/test_paths.h"
+
+namespace semloc {
+namespace {
+
+namespace fs = std::filesystem;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+constexpr int kFrames = 10;
+
+// One rendered sequence and its map, built once for the suite.
+class MapBuildTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!test::haveShared()) return;
+    dir_ = fs::temp_directory_path() / ("semloc_test_map_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    scene_ = std::make_unique<test::SyntheticScene>(test::SyntheticScene::make());
+    scene_->write(dir_, kFrames);
+    MapBuildOptions o;
+    o.extractor.name = "sift";
+    o.extractor.max_features = 1200;
+    o.vocabulary.depth = 3;
+    SequenceSource src;
+    src.dir = dir_;
+    result_ = std::make_unique<MapBuildResult>(buildMap(loadMapSequence(src), o));
+  }
+  static void TearDownTestSuite() {
+    if (!dir_.empty()) fs::remove_all(dir_);
+    result_.reset();
+    scene_.reset();
+  }
+  void SetUp() override { SEMLOC_REQUIRE_SHARED(); }
+
+  static fs::path dir_;
+  static std::unique_ptr<test::SyntheticScene> scene_;
+  static std::unique_ptr<MapBuildResult> result_;
+};
+fs::path MapBuildTest::dir_;
+std::unique_ptr<test::SyntheticScene> MapBuildTest::scene_;
+std::unique_ptr<MapBuildResult> MapBuildTest::result_;
+
+TEST_F(MapBuildTest, LandmarksLieOnTheTrueSurface) {
+  const SparseMap& map = result_->map;
+  ASSERT_EQ(map.frames.size(), static_cast<size_t>(kFrames));
+  ASSERT_GT(map.landmarks.size(), 500u);
+  std::vector<double> d;
+  for (const auto& l : map.landmarks) d.push_back(scene_->distanceToSurface(l.position));
+  const double within3 =
+      static_cast<double>(std::count_if(d.begin(), d.end(), [](double x) { return x < 0.03; })) /
+      d.size();
+  std::cout << "landmarks " << map.landmarks.size() << ", median distance to surface "
+            << median(d) * 100 << " cm, within 3 cm " << within3 * 100 << "%, median reprojection "
+            << result_->stats.median_reprojection_px << " px\n"
+            << result_->stats.toText();
+  EXPECT_LT(median(d), 0.01);
+  EXPECT_GE(within3, 0.90);
+  EXPECT_LT(result_->stats.median_reprojection_px, 1.0);
+  EXPECT_GT(result_->stats.retrieval_pairs, 0);
+}
+
+TEST_F(MapBuildTest, LinksAreConsistent) {
+  const SparseMap& map = result_->map;
+  EXPECT_NO_THROW(map.validate("test"));
+  for (size_t li = 0; li < map.landmarks.size(); ++li) {
+    const auto& l = map.landmarks[li];
+    ASSERT_GE(l.observations.size(), 2u);
+    std::vector<int> frames;
+    for (const auto& o : l.observations) {
+      EXPECT_EQ(map.frames[o.frame].landmark[o.keypoint], static_cast<int>(li));
+      frames.push_back(o.frame);
+    }
+    std::sort(frames.begin(), frames.end());
+    EXPECT_EQ(std::adjacent_find(frames.begin(), frames.end()), frames.end())
+        << "two observations in one image";
+  }
+}
+
+TEST_F(MapBuildTest, LandmarksTakeTheMajorityClass) {
+  const SparseMap& map = result_->map;
+  int vent = 0, vent_ok = 0, bag = 0, bag_ok = 0, none = 0, none_ok = 0;
+  for (const auto& l : map.landmarks) {
+    const int c = test::SyntheticScene::trueClass(l.position, 0.05);
+    if (c == 1) {
+      ++vent;
+      vent_ok += l.class_id == 1;
+    } else if (c == 6) {
+      ++bag;
+      bag_ok += l.class_id == 6;
+    } else if (test::SyntheticScene::outsideBoxes(l.position, 0.1)) {
+      ++none;
+      none_ok += l.class_id == -1;
+    }
+    EXPECT_GT(l.vote_share, 0.0f);
+    EXPECT_LE(l.vote_share, 1.0f);
+  }
+  ASSERT_GT(vent, 20);
+  ASSERT_GT(bag, 20);
+  ASSERT_GT(none, 20);
+  EXPECT_GE(vent_ok, 0.9 * vent);
+  EXPECT_GE(bag_ok, 0.9 * bag);
+  EXPECT_GE(none_ok, 0.9 * none);
+}
+
+TEST_F(MapBuildTest, KeepStaticKeepsOnlyStaticLandmarksAndIsSmaller) {
+  const SparseMap& full = result_->map;
+  const SparseMap st = pruneMap(full, full.classes.staticMask(), "static");
+  ASSERT_GT(st.landmarks.size(), 0u);
+  EXPECT_LT(st.landmarks.size(), full.landmarks.size());
+  for (const auto& l : st.landmarks) {
+    ASSERT_GE(l.class_id, 0);
+    EXPECT_TRUE(full.classes.findById(l.class_id)->is_static);
+  }
+  for (const auto& f : st.frames)
+    for (auto s : f.labels) EXPECT_NE(s & full.classes.staticMask(), 0u);
+  EXPECT_EQ(st.database.size(), st.frames.size());
+  EXPECT_LT(mapSectionBytes(st).total, mapSectionBytes(full).total / 2);
+  EXPECT_LT(st.memoryBytes(), full.memoryBytes() / 2);
+  // Round trip of the pruned map too.
+  const SparseMap back = parseMap(serializeMap(st), "pruned");
+  EXPECT_TRUE(serializeMap(back) == serializeMap(st));
+}
+
+TEST_F(MapBuildTest, SaveLoadRoundTripIsExact) {
+  test::TempDir tmp;
+  const SparseMap& map = result_->map;
+  saveMap(tmp / "map.semloc", map);
+  const SparseMap back = loadMap(tmp / "map.semloc");
+  EXPECT_TRUE(serializeMap(back) == serializeMap(map));
+  ASSERT_EQ(back.frames.size(), map.frames.size());
+  for (size_t i = 0; i < map.frames.size(); ++i) {
+    const auto& a = map.frames[i];
+    const auto& b = back.frames[i];
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.timestamp_ns, b.timestamp_ns);
+    EXPECT_EQ(a.T_world_cam.matrix(), b.T_world_cam.matrix());
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(a.labels, b.labels);
+    EXPECT_EQ(a.landmark, b.landmark);
+    EXPECT_EQ(cv::norm(a.descriptors, b.descriptors, cv::NORM_INF), 0.0);
+    for (size_t k = 0; k < a.size(); ++k) {
+      EXPECT_EQ(a.keypoints[k].pt, b.keypoints[k].pt);
+      EXPECT_EQ(a.keypoints[k].octave, b.keypoints[k].octave);
+    }
+  }
+  ASSERT_EQ(back.landmarks.size(), map.landmarks.size());
+  for (size_t i = 0; i < map.landmarks.size(); ++i) {
+    EXPECT_EQ(back.landmarks[i].position, map.landmarks[i].position);
+    EXPECT_EQ(back.landmarks[i].class_id, map.landmarks[i].class_id);
+    EXPECT_EQ(back.landmarks[i].vote_share, map.landmarks[i].vote_share);
+    EXPECT_EQ(back.landmarks[i].observations, map.landmarks[i].observations);
+  }
+  EXPECT_TRUE(back.vocabulary == map.vocabulary);
+  EXPECT_EQ(back.database.vectors(), map.database.vectors());
+  EXPECT_EQ(back.extractor.toJson(), map.extractor.toJson());
+  EXPECT_EQ(cameraToJson(back.camera), cameraToJson(map.camera));
+}
+
+TEST_F(MapBuildTest, CorruptFilesFailCleanly) {
+  const std::string bytes = serializeMap(result_->map);
+  // Truncated.
+  for (size_t len :
+       {size_t{0}, size_t{5}, size_t{20}, bytes.size() / 3, bytes.size() / 2, bytes.size() - 1}) {
+    EXPECT_THROW(parseMap(bytes.substr(0, len), "truncated.map"), InputError) << len;
+  }
+  // Bit flips all over the file.
+  for (int i = 0; i < 120; ++i) {
+    std::string b = bytes;
+    const size_t pos = (static_cast<size_t>(i) * 7919u * 104729u + 13u) % b.size();
+    b[pos] = static_cast<char>(b[pos] ^ (1 << (i % 8)));
+    try {
+      parseMap(b, "flipped.map");
+      ADD_FAILURE() << "bit flip at " << pos << " was not detected";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("flipped.map"), std::string::npos);
+    }
+  }
+  // Wrong version: the envelope's version varint follows the magic ("\x0a\x0asemloc-map\x10").
+  std::string v = bytes;
+  ASSERT_EQ(v.substr(0, 13), std::string("\x0a\x0asemloc-map\x10", 13));
+  ASSERT_EQ(v[13], '\x01');
+  v[13] = '\x02';
+  try {
+    parseMap(v, "v2.map");
+    ADD_FAILURE() << "wrong version accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("version 2"), std::string::npos) << e.what();
+  }
+  // Not a map at all, and a missing file.
+  EXPECT_THROW(parseMap("hello world, not a map", "text.map"), InputError);
+  EXPECT_THROW(loadMap("/nonexistent/semloc.map"), InputError);
+}
+
+TEST_F(MapBuildTest, RetrievalFindsTheNearestKeyframe) {
+  const SparseMap& map = result_->map;
+  ExtractorOptions eo = map.extractor;
+  const auto extractor = createExtractor(eo);
+  int hits = 0, total = 0;
+  for (int i = 0; i + 1 < kFrames; ++i) {
+    // A held-out frame between keyframes i and i+1, a third of the way.
+    const double u = (i + 0.33) / (kFrames - 1);
+    const Rigid3 T = test::SyntheticScene::pose(u);
+    const Features f = extractor->extract(scene_->render(T));
+    const auto top = map.queryFrames(f.descriptors, 5);
+    int nearest = 0;
+    double best = 1e9;
+    for (size_t k = 0; k < map.frames.size(); ++k) {
+      const double d = (map.frames[k].T_world_cam.translation() - T.translation()).norm();
+      if (d < best) {
+        best = d;
+        nearest = static_cast<int>(k);
+      }
+    }
+    ++total;
+    hits += std::any_of(top.begin(), top.end(),
+                        [&](const RetrievalResult& r) { return r.frame == nearest; });
+  }
+  std::cout << "retrieval: nearest keyframe in top 5 for " << hits << "/" << total
+            << " held-out frames\n";
+  EXPECT_GE(hits, 0.9 * total);
+}
+
+TEST_F(MapBuildTest, CliBuildInfoPrune) {
+  test::TempDir tmp;
+  const std::string cli = SEMLOC_CLI;
+  const std::string map = (tmp / "m.semloc").string(), st = (tmp / "s.semloc").string();
+  const std::string out = (tmp / "out.txt").string();
+  auto run = [&](const std::string& args) {
+    return std::system((cli + " " + args + " > " + out + " 2>&1").c_str());
+  };
+  auto text = [&] {
+    std::ifstream f(out);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  ASSERT_EQ(run("map build " + dir_.string() + " -o " + map +
+                " --features orb --max-features 800 --depth 3"),
+            0)
+      << text();
+  EXPECT_NE(text().find("timings"), std::string::npos);
+  EXPECT_TRUE(fs::exists(map + ".log.json"));
+  ASSERT_EQ(run("map info " + map), 0) << text();
+  EXPECT_NE(text().find("landmarks"), std::string::npos);
+  EXPECT_NE(text().find("descriptors"), std::string::npos);
+  ASSERT_EQ(run("map prune " + map + " --keep static -o " + st), 0) << text();
+  // The same build again gives the same bytes; --keep static at build time equals the prune.
+  const std::string map2 = (tmp / "m2.semloc").string(), st2 = (tmp / "s2.semloc").string();
+  ASSERT_EQ(run("map build " + dir_.string() + " -o " + map2 +
+                " --features orb --max-features 800 --depth 3"),
+            0);
+  EXPECT_TRUE(readFile(map) == readFile(map2));
+  ASSERT_EQ(run("map build " + dir_.string() + " -o " + st2 +
+                " --features orb --max-features 800 --depth 3 --keep static"),
+            0);
+  EXPECT_EQ(loadMap(st2).landmarks.size(), loadMap(st).landmarks.size());
+  // Pose noise: seeded, and it changes the map.
+  const std::string n1 = (tmp / "n1.semloc").string(), n2 = (tmp / "n2.semloc").string();
+  ASSERT_EQ(run("map build " + dir_.string() + " -o " + n1 +
+                " --features orb --max-features 800 --depth 3 --pose-noise 2,0.5 --seed 7"),
+            0)
+      << text();
+  ASSERT_EQ(run("map build " + dir_.string() + " -o " + n2 +
+                " --features orb --max-features 800 --depth 3 --pose-noise 2,0.5 --seed 7"),
+            0);
+  EXPECT_TRUE(readFile(n1) == readFile(n2));
+  EXPECT_FALSE(readFile(n1) == readFile(map));
+  // Errors: exit code 2 with the file named.
+  std::ofstream(tmp / "bad.semloc") << "garbage";
+  EXPECT_NE(run("map info " + (tmp / "bad.semloc").string()), 0);
+  EXPECT_NE(text().find("bad.semloc"), std::string::npos);
+  EXPECT_NE(run("map build " + dir_.string() + " -o " + map + " --pose-noise 2"), 0);
+}
+
+}  // namespace
+}  // namespace semloc
