@@ -289,3 +289,51 @@ TEST_F(MapBuildTest, CliBuildInfoPrune) {
 
 }  // namespace
 }  // namespace semloc
+
+namespace semloc {
+namespace {
+
+// Not part of the suite: writes the rendered sequence for the figures in docs/RESULTS.md.
+//   SEMLOC_SYNTHETIC_OUT=/tmp/synth SEMLOC_SYNTHETIC_FRAMES=20
+//     build/tests/semloc_tests --gtest_also_run_disabled_tests
+//     --gtest_filter='*DISABLED_WriteSyntheticSequence'
+TEST(MapSyntheticSequence, DISABLED_WriteSyntheticSequence) {
+  SEMLOC_REQUIRE_SHARED();
+  const char* out = std::getenv("SEMLOC_SYNTHETIC_OUT");
+  ASSERT_NE(out, nullptr) << "set SEMLOC_SYNTHETIC_OUT";
+  const char* n = std::getenv("SEMLOC_SYNTHETIC_FRAMES");
+  test::SyntheticScene::make().write(out, n ? std::atoi(n) : 20);
+}
+
+}  // namespace
+}  // namespace semloc
+
+namespace semloc {
+namespace {
+
+// Not part of the suite: landmark accuracy of a map built on the written sequence.
+//   SEMLOC_SYNTHETIC_MAP=map.semloc build/tests/semloc_tests --gtest_also_run_disabled_tests
+//     --gtest_filter='*DISABLED_EvaluateSyntheticMap'
+TEST(MapSyntheticSequence, DISABLED_EvaluateSyntheticMap) {
+  SEMLOC_REQUIRE_SHARED();
+  const char* path = std::getenv("SEMLOC_SYNTHETIC_MAP");
+  ASSERT_NE(path, nullptr) << "set SEMLOC_SYNTHETIC_MAP";
+  const SparseMap map = loadMap(path);
+  const auto scene = test::SyntheticScene::make();
+  std::vector<double> d, reproj;
+  for (const auto& l : map.landmarks) {
+    d.push_back(scene.distanceToSurface(l.position));
+    reproj.push_back(l.reprojection_error);
+  }
+  const double within3 =
+      static_cast<double>(std::count_if(d.begin(), d.end(), [](double x) { return x < 0.03; })) /
+      d.size();
+  std::sort(d.begin(), d.end());
+  std::cout << "landmarks " << map.landmarks.size() << ": distance to the true surface median "
+            << median(d) * 100 << " cm, p90 " << d[d.size() * 9 / 10] * 100 << " cm, within 3 cm "
+            << within3 * 100 << "%; median of per-landmark mean reprojection error "
+            << median(reproj) << " px\n";
+}
+
+}  // namespace
+}  // namespace semloc
