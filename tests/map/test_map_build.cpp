@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <fstream>
+#include <iomanip>
 #include <memory>
+#include <thread>
 
 #include "map/synthetic_scene.h"
 #include "semloc/features/extractor.h"
@@ -333,6 +336,88 @@ TEST(MapSyntheticSequence, DISABLED_EvaluateSyntheticMap) {
             << median(d) * 100 << " cm, p90 " << d[d.size() * 9 / 10] * 100 << " cm, within 3 cm "
             << within3 * 100 << "%; median of per-landmark mean reprojection error "
             << median(reproj) << " px\n";
+}
+
+}  // namespace
+}  // namespace semloc
+
+namespace semloc {
+namespace {
+
+TEST_F(MapBuildTest, ConcurrentQueriesAgree) {
+  const SparseMap& map = result_->map;
+  std::vector<std::vector<RetrievalResult>> expected;
+  for (const auto& f : map.frames) expected.push_back(map.queryFrames(f.descriptors, 5));
+  std::vector<std::thread> threads;
+  std::atomic<int> mismatches{0};
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&] {
+      for (size_t i = 0; i < map.frames.size(); ++i) {
+        const auto r = map.queryFrames(map.frames[i].descriptors, 5);
+        if (r.size() != expected[i].size() || r.at(0).frame != expected[i].at(0).frame)
+          ++mismatches;
+      }
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(mismatches.load(), 0);
+  for (size_t i = 0; i < map.frames.size(); ++i)
+    EXPECT_EQ(expected[i].at(0).frame, static_cast<int>(i));
+}
+
+TEST_F(MapBuildTest, ExtractorSettingsMustMatchTheMap) {
+  const SparseMap& map = result_->map;
+  EXPECT_NO_THROW(requireMapExtractor(map, map.extractor));
+  ExtractorOptions other = map.extractor;
+  other.max_features = 10;
+  EXPECT_THROW(requireMapExtractor(map, other), OptionError);
+  EXPECT_NO_THROW(requireMapExtractor(map, other, true));
+}
+
+TEST_F(MapBuildTest, AnyImagesWithPosesAndCamera) {
+  test::TempDir tmp;
+  // A plain folder of images, a "name pose" file and a camera JSON.
+  fs::create_directories(tmp / "images");
+  std::ofstream poses(tmp / "poses.txt");
+  poses << std::setprecision(17);
+  SequenceSource ds;
+  ds.dir = dir_;
+  const MapSequence ref = loadMapSequence(ds);
+  for (const auto& im : ref.images) {
+    const std::string name = fs::path(im.name).filename().string();
+    fs::copy_file(im.path, tmp / "images" / name);
+    const Eigen::Quaterniond q(im.T_world_cam.linear());
+    const auto& t = im.T_world_cam.translation();
+    poses << name << " " << t.x() << " " << t.y() << " " << t.z() << " " << q.x() << " " << q.y()
+          << " " << q.z() << " " << q.w() << "\n";
+  }
+  poses.close();
+  saveCamera(tmp / "camera.json", ref.camera);
+  SequenceSource src;
+  src.dir = tmp.path();
+  src.images = tmp / "images";
+  src.poses = tmp / "poses.txt";
+  src.camera = tmp / "camera.json";
+  const MapSequence seq = loadMapSequence(src);
+  ASSERT_EQ(seq.images.size(), ref.images.size());
+  EXPECT_FALSE(seq.detections.has_value());
+  for (size_t i = 0; i < seq.images.size(); ++i)
+    EXPECT_TRUE(seq.images[i].T_world_cam.isApprox(ref.images[i].T_world_cam, 1e-12));
+  MapBuildOptions o;
+  o.extractor.name = "orb";
+  o.extractor.max_features = 500;
+  o.vocabulary.depth = 2;
+  const auto r = buildMap(seq, o);
+  EXPECT_GT(r.map.landmarks.size(), 100u);
+  for (const auto& l : r.map.landmarks) EXPECT_EQ(l.class_id, -1);  // no detections
+  // A missing pose is an error naming the file and the image.
+  std::ofstream(tmp / "few.txt") << "nothing.png 0 0 0 0 0 0 1\n";
+  src.poses = tmp / "few.txt";
+  try {
+    loadMapSequence(src);
+    ADD_FAILURE() << "missing poses accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("few.txt"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

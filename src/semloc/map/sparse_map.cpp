@@ -495,6 +495,12 @@ void SparseMap::validate(const std::string& source) const {
   }
 }
 
+void requireMapExtractor(const SparseMap& map, const ExtractorOptions& options, bool force) {
+  if (force || map.extractor.toJson() == options.toJson()) return;
+  throw OptionError("extractor settings " + options.toJson().dump() + " differ from the map's " +
+                    map.extractor.toJson().dump() + " (force to override)");
+}
+
 std::string serializeMap(const SparseMap& map) {
   proto::MapData p;
   toProto(map, &p);

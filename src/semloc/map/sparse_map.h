@@ -91,6 +91,10 @@ class SparseMap {
   void validate(const std::string& source) const;
 };
 
+// Localizing with other extractor settings than the map's is refused: throws OptionError
+// naming both settings unless they are equal or `force` is set.
+void requireMapExtractor(const SparseMap& map, const ExtractorOptions& options, bool force = false);
+
 // Writes the map atomically (temporary file + rename). Throws InputError.
 void saveMap(const std::filesystem::path& path, const SparseMap& map);
 // Reads and validates a map; throws InputError naming the file and the problem.
