@@ -12,6 +12,7 @@
 #include "semloc/features/extractor.h"
 #include "semloc/map/map_builder.h"
 #include "semloc/map/sparse_map.h"
+#include "semloc/semantic/labels.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
 #include "support/test_paths.h"
@@ -336,6 +337,46 @@ TEST(MapSyntheticSequence, DISABLED_EvaluateSyntheticMap) {
             << median(d) * 100 << " cm, p90 " << d[d.size() * 9 / 10] * 100 << " cm, within 3 cm "
             << within3 * 100 << "%; median of per-landmark mean reprojection error "
             << median(reproj) << " px\n";
+  // Retrieval for held-out frames a third and two thirds of the way between keyframes.
+  const auto extractor = createExtractor(map.extractor);
+  const int n = static_cast<int>(map.frames.size());
+  int top1 = 0, top5 = 0, total = 0;
+  double query_ms = 0;
+  for (int i = 0; i + 1 < n; ++i)
+    for (double off : {0.33, 0.67}) {
+      const Rigid3 T = test::SyntheticScene::pose((i + off) / (n - 1));
+      const Features f = extractor->extract(scene.render(T));
+      // A static map is queried with the query's static keypoints, as a relocalizer does.
+      cv::Mat q = f.descriptors;
+      if (map.keep == "static") {
+        const auto labels = labelKeypoints(f.keypoints, scene.detections(T));
+        std::vector<cv::Mat> rows;
+        for (size_t k = 0; k < labels.size(); ++k)
+          if (labels[k] & map.classes.staticMask())
+            rows.push_back(f.descriptors.row(static_cast<int>(k)));
+        if (!rows.empty()) cv::vconcat(rows, q);
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto top = map.queryFrames(q, 5);
+      query_ms +=
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      int nearest = 0;
+      double best = 1e9;
+      for (int k = 0; k < n; ++k) {
+        const double dist = (map.frames[k].T_world_cam.translation() - T.translation()).norm();
+        if (dist < best) {
+          best = dist;
+          nearest = k;
+        }
+      }
+      ++total;
+      top1 += !top.empty() && top[0].frame == nearest;
+      top5 += std::any_of(top.begin(), top.end(),
+                          [&](const RetrievalResult& r) { return r.frame == nearest; });
+    }
+  std::cout << "retrieval of " << total << " held-out frames: nearest keyframe first " << top1
+            << ", in top 5 " << top5 << "; mean query (transform + index) " << query_ms / total
+            << " ms\n";
 }
 
 }  // namespace
