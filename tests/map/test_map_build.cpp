@@ -274,16 +274,24 @@ TEST_F(MapBuildTest, CliBuildInfoPrune) {
             0);
   EXPECT_EQ(loadMap(st2).landmarks.size(), loadMap(st).landmarks.size());
   // Pose noise: seeded, and it changes the map.
-  const std::string n1 = (tmp / "n1.semloc").string(), n2 = (tmp / "n2.semloc").string();
+  const std::string n1 = (tmp / "n1.semloc").string();
   ASSERT_EQ(run("map build " + dir_.string() + " -o " + n1 +
                 " --features orb --max-features 800 --depth 3 --pose-noise 2,0.5 --seed 7"),
             0)
       << text();
-  ASSERT_EQ(run("map build " + dir_.string() + " -o " + n2 +
-                " --features orb --max-features 800 --depth 3 --pose-noise 2,0.5 --seed 7"),
-            0);
-  EXPECT_TRUE(readFile(n1) == readFile(n2));
   EXPECT_FALSE(readFile(n1) == readFile(map));
+  // A vocabulary trained on one map serves another build.
+  const std::string voc = (tmp / "orb.vocab").string(), mv = (tmp / "mv.semloc").string();
+  ASSERT_EQ(run("vocab train " + map + " -o " + voc + " --depth 2"), 0) << text();
+  ASSERT_EQ(run("map build " + dir_.string() + " -o " + mv +
+                " --features orb --max-features 800 --vocabulary " + voc),
+            0)
+      << text();
+  EXPECT_EQ(loadMap(mv).vocabulary, loadVocabulary(voc));
+  // A float vocabulary does not fit binary descriptors.
+  EXPECT_NE(run("map build " + dir_.string() + " -o " + mv +
+                " --features sift --max-features 100 --vocabulary " + voc + " --temporal 1"),
+            0);
   // Errors: exit code 2 with the file named.
   std::ofstream(tmp / "bad.semloc") << "garbage";
   EXPECT_NE(run("map info " + (tmp / "bad.semloc").string()), 0);
@@ -459,6 +467,68 @@ TEST_F(MapBuildTest, AnyImagesWithPosesAndCamera) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("few.txt"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace semloc
+
+namespace semloc {
+namespace {
+
+TEST_F(MapBuildTest, KeyframesByBaseline) {
+  SequenceSource src;
+  src.dir = dir_;
+  const MapSequence seq = loadMapSequence(src);
+  MapBuildOptions o;
+  o.extractor.name = "orb";
+  o.extractor.max_features = 300;
+  o.vocabulary.depth = 2;
+  o.keyframe_min_baseline_m = 0.25;
+  o.keyframe_min_rotation_deg = 30;
+  const auto r = buildMap(seq, o);
+  EXPECT_LT(r.map.frames.size(), seq.images.size());
+  EXPECT_GE(r.map.frames.size(), 3u);
+  for (size_t i = 1; i < r.map.frames.size(); ++i)
+    EXPECT_GE(
+        (r.map.frames[i].T_world_cam.translation() - r.map.frames[i - 1].T_world_cam.translation())
+            .norm(),
+        0.25);
+  MapBuildOptions bad = o;
+  bad.keep = "some";
+  EXPECT_THROW(buildMap(seq, bad), OptionError);
+}
+
+}  // namespace
+}  // namespace semloc
+
+namespace semloc {
+namespace {
+
+TEST_F(MapBuildTest, PoseNoiseIsSeeded) {
+  SequenceSource src;
+  src.dir = dir_;
+  const MapSequence seq = loadMapSequence(src);
+  MapBuildOptions o;
+  o.extractor.name = "orb";
+  o.extractor.max_features = 300;
+  o.vocabulary.depth = 2;
+  o.pose_noise_cm = 2;
+  o.pose_noise_deg = 0.5;
+  o.seed = 7;
+  const auto a = buildMap(seq, o), b = buildMap(seq, o);
+  EXPECT_TRUE(serializeMap(a.map) == serializeMap(b.map));
+  o.seed = 8;
+  const auto c = buildMap(seq, o);
+  EXPECT_FALSE(serializeMap(a.map) == serializeMap(c.map));
+  double sum_t = 0, sum_r = 0;
+  for (size_t i = 0; i < seq.images.size(); ++i) {
+    const Rigid3& T = a.map.frames[i].T_world_cam;
+    sum_t += (T.translation() - seq.images[i].T_world_cam.translation()).norm();
+    sum_r += rotationErrorDeg(T.linear(), seq.images[i].T_world_cam.linear());
+  }
+  // Per-axis sigma 2 cm / 0.5 deg: mean norm about 3.2 cm / 0.8 deg.
+  EXPECT_NEAR(sum_t / seq.images.size(), 0.032, 0.02);
+  EXPECT_NEAR(sum_r / seq.images.size(), 0.8, 0.5);
 }
 
 }  // namespace
