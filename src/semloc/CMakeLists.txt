@@ -19,6 +19,7 @@ target_include_directories(semloc_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR
 target_link_libraries(semloc_proto PUBLIC protobuf::libprotobuf)
 set_target_properties(semloc_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_sources(semloc PRIVATE $<TARGET_OBJECTS:semloc_proto>)
+add_dependencies(semloc semloc_proto)
 target_include_directories(semloc SYSTEM PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/proto)
 target_include_directories(semloc PUBLIC ${CMAKE_SOURCE_DIR}/src
                                          ${CMAKE_CURRENT_BINARY_DIR}/generated)
