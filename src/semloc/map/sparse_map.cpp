@@ -203,10 +203,26 @@ void toProto(const SparseMap& m, proto::MapData* p) {
       k->add_octave(kp.octave);
     }
     const int bytes = descriptorBytes(f.descriptors);
-    std::string blob(static_cast<size_t>(f.descriptors.rows) * bytes, '\0');
-    for (int r = 0; r < f.descriptors.rows; ++r)
-      std::memcpy(blob.data() + static_cast<size_t>(r) * bytes, f.descriptors.ptr(r), bytes);
-    pf->set_descriptors(std::move(blob));
+    bool u8 = !binary && !f.descriptors.empty();
+    for (int r = 0; u8 && r < f.descriptors.rows; ++r)
+      for (int c = 0; u8 && c < f.descriptors.cols; ++c) {
+        const float v = f.descriptors.at<float>(r, c);
+        u8 = v >= 0 && v <= 255 && v == std::floor(v);
+      }
+    if (u8) {
+      std::string blob(f.descriptors.total(), '\0');
+      for (int r = 0; r < f.descriptors.rows; ++r)
+        for (int c = 0; c < f.descriptors.cols; ++c)
+          blob[static_cast<size_t>(r) * f.descriptors.cols + c] =
+              static_cast<char>(static_cast<uint8_t>(f.descriptors.at<float>(r, c)));
+      pf->set_descriptors(std::move(blob));
+      pf->set_descriptors_u8(true);
+    } else {
+      std::string blob(static_cast<size_t>(f.descriptors.rows) * bytes, '\0');
+      for (int r = 0; r < f.descriptors.rows; ++r)
+        std::memcpy(blob.data() + static_cast<size_t>(r) * bytes, f.descriptors.ptr(r), bytes);
+      pf->set_descriptors(std::move(blob));
+    }
     for (LabelSet l : f.labels) pf->add_labels(l);
     for (int l : f.landmark) pf->add_landmark(l);
   }
@@ -290,7 +306,11 @@ SparseMap fromProto(const proto::MapData& p, const std::string& source) {
       throw InputError(where + ": keypoint arrays of different sizes");
     if (pf.labels_size() != n || pf.landmark_size() != n)
       throw InputError(where + ": label/landmark arrays do not match the keypoint count");
-    if (pf.descriptors().size() != static_cast<size_t>(n) * bytes)
+    if (pf.descriptors_u8() && binary)
+      throw InputError(where + ": byte-coded descriptors in a binary-descriptor map");
+    const size_t row_bytes =
+        pf.descriptors_u8() ? static_cast<size_t>(bytes / 4) : static_cast<size_t>(bytes);
+    if (pf.descriptors().size() != static_cast<size_t>(n) * row_bytes)
       throw InputError(where + ": descriptor bytes do not match the keypoint count");
     f.keypoints.resize(n);
     for (int i = 0; i < n; ++i) {
@@ -306,7 +326,13 @@ SparseMap fromProto(const proto::MapData& p, const std::string& source) {
     }
     if (n > 0) {
       f.descriptors = binary ? cv::Mat(n, bytes, CV_8U) : cv::Mat(n, bytes / 4, CV_32F);
-      std::memcpy(f.descriptors.data, pf.descriptors().data(), pf.descriptors().size());
+      if (pf.descriptors_u8()) {
+        const auto* src = reinterpret_cast<const uint8_t*>(pf.descriptors().data());
+        float* dst = f.descriptors.ptr<float>(0);
+        for (size_t i = 0; i < pf.descriptors().size(); ++i) dst[i] = static_cast<float>(src[i]);
+      } else {
+        std::memcpy(f.descriptors.data, pf.descriptors().data(), pf.descriptors().size());
+      }
     }
     f.labels.assign(pf.labels().begin(), pf.labels().end());
     f.landmark.assign(pf.landmark().begin(), pf.landmark().end());
