@@ -263,6 +263,10 @@ TEST_F(MapBuildTest, CliBuildInfoPrune) {
   EXPECT_NE(text().find("landmarks"), std::string::npos);
   EXPECT_NE(text().find("descriptors"), std::string::npos);
   ASSERT_EQ(run("map prune " + map + " --keep static -o " + st), 0) << text();
+  ASSERT_EQ(run("map info " + st), 0) << text();
+  EXPECT_NE(text().find("static"), std::string::npos);
+  ASSERT_EQ(run("map info --json " + st), 0) << text();
+  EXPECT_NE(text().find("\"landmarks_per_class\""), std::string::npos);
   // The same build again gives the same bytes; --keep static at build time equals the prune.
   const std::string map2 = (tmp / "m2.semloc").string(), st2 = (tmp / "s2.semloc").string();
   ASSERT_EQ(run("map build " + dir_.string() + " -o " + map2 +
@@ -483,8 +487,7 @@ TEST_F(MapBuildTest, KeyframesByBaseline) {
   o.extractor.name = "orb";
   o.extractor.max_features = 300;
   o.vocabulary.depth = 2;
-  o.keyframe_min_baseline_m = 0.25;
-  o.keyframe_min_rotation_deg = 30;
+  o.keyframe_min_baseline_m = 0.25;  // rotation threshold unused (0)
   const auto r = buildMap(seq, o);
   EXPECT_LT(r.map.frames.size(), seq.images.size());
   EXPECT_GE(r.map.frames.size(), 3u);

@@ -323,12 +323,14 @@ MapBuildResult buildMap(const MapSequence& seq, const MapBuildOptions& options,
                                   options.pose_noise_deg * M_PI / 180.0, rng)
                         : im.T_world_cam);
     for (size_t i = 0; i < all.size(); ++i) {
-      if (!keyframes.empty()) {
+      const double min_b = options.keyframe_min_baseline_m,
+                   min_r = options.keyframe_min_rotation_deg;
+      if (!keyframes.empty() && (min_b > 0 || min_r > 0)) {
+        // A threshold of 0 is unused; a frame is a keyframe once it passes any used one.
         const Rigid3& last = all[keyframes.back()];
         const double baseline = (all[i].translation() - last.translation()).norm();
         const double rot = rotationErrorDeg(all[i].linear(), last.linear());
-        if (baseline < options.keyframe_min_baseline_m && rot < options.keyframe_min_rotation_deg)
-          continue;
+        if (!((min_b > 0 && baseline >= min_b) || (min_r > 0 && rot >= min_r))) continue;
       }
       keyframes.push_back(static_cast<int>(i));
     }

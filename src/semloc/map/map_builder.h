@@ -52,7 +52,8 @@ MapSequence loadMapSequence(const SequenceSource& source);
 struct MapBuildOptions {
   ExtractorOptions extractor;
   MatcherOptions matcher{.ratio = 0.8};
-  // Keyframes: a frame is kept when it moved this far from the last keyframe (0 = every image).
+  // Keyframes: a frame is kept when it moved this far from the last keyframe in translation or
+  // rotation (a threshold of 0 is unused; both 0 = every image).
   double keyframe_min_baseline_m = 0;
   double keyframe_min_rotation_deg = 0;
   // Pairs: temporal neighbours on each side plus the retrieval top-K of each frame.
