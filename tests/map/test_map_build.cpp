@@ -462,6 +462,8 @@ TEST_F(MapBuildTest, AnyImagesWithPosesAndCamera) {
   const auto r = buildMap(seq, o);
   EXPECT_GT(r.map.landmarks.size(), 100u);
   for (const auto& l : r.map.landmarks) EXPECT_EQ(l.class_id, -1);  // no detections
+  o.keep = "static";
+  EXPECT_THROW(buildMap(seq, o), InputError);
   // A missing pose is an error naming the file and the image.
   std::ofstream(tmp / "few.txt") << "nothing.png 0 0 0 0 0 0 1\n";
   src.poses = tmp / "few.txt";

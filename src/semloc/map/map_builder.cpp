@@ -295,6 +295,8 @@ MapBuildResult buildMap(const MapSequence& seq, const MapBuildOptions& options,
                         const VocabularyTree* given_vocabulary, const BuildProgress& progress) {
   options.Check();
   if (seq.images.empty()) throw InputError("mapping sequence has no images");
+  if (options.keep == "static" && !seq.detections)
+    throw InputError("--keep static needs detections, and the sequence has none");
   const auto t_total = std::chrono::steady_clock::now();
   MapBuildResult result;
   MapBuildStats& st = result.stats;
