@@ -1,0 +1,63 @@
+#pragma once
+
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace semloc {
+
+// Small helpers on a seeded generator (every random choice of the generator goes through one).
+using SynthRng = std::mt19937_64;
+double uniform(SynthRng& rng, double a, double b);
+int uniformInt(SynthRng& rng, int a, int b);  // inclusive
+bool chance(SynthRng& rng, double p);
+double gaussian(SynthRng& rng, double sigma);
+
+// Makes the 8-bit texture images of the synthetic ISS module: rack panels built from crops of the
+// real ISS images (flips, scale, contrast) plus procedural detail (labels with random text,
+// rivets, stripes, cable runs), and the faces of the objects. Without real images (folder absent
+// or empty) the panels are procedural. Texel size: kTexelM metres.
+class TextureFactory {
+ public:
+  static constexpr double kTexelM = 0.002;
+
+  explicit TextureFactory(const std::filesystem::path& real_image_dir);
+  bool usesRealImages() const { return !real_.empty(); }
+  const std::vector<std::string>& realImageNames() const { return real_names_; }
+
+  cv::Mat rackPanel(SynthRng& rng, int w, int h) const;
+  cv::Mat endWall(SynthRng& rng, int w, int h) const;
+  cv::Mat handrail(SynthRng& rng) const;
+  cv::Mat plain(SynthRng& rng, int w, int h, int base, double noise) const;
+  cv::Mat vent(SynthRng& rng) const;
+  cv::Mat lightPanel() const;
+  cv::Mat hatch(SynthRng& rng) const;
+  cv::Mat dock(SynthRng& rng) const;
+  cv::Mat sign(SynthRng& rng) const;
+  cv::Mat cargoBag(SynthRng& rng, int w, int h) const;  // richly textured front
+  cv::Mat fabric(SynthRng& rng, int w, int h, int base) const;
+  cv::Mat stowage(SynthRng& rng, int w, int h) const;  // unlabelled bag: moderate texture
+  cv::Mat laptopScreen(SynthRng& rng) const;
+  cv::Mat laptopBase(SynthRng& rng) const;
+  cv::Mat flag() const;
+
+  // A crop of a real image (or a procedural patch), flipped/scaled/contrast-jittered, w x h.
+  cv::Mat realPatch(SynthRng& rng, int w, int h) const;
+  // Draws a label (light card, random text) with its top-left at `at`, text height ~`px`.
+  void drawLabel(SynthRng& rng, cv::Mat& img, cv::Point at, int px) const;
+
+ private:
+  cv::Mat proceduralPatch(SynthRng& rng, int w, int h) const;
+  void drawRivets(SynthRng& rng, cv::Mat& img, const cv::Rect& r) const;
+  void drawCable(SynthRng& rng, cv::Mat& img) const;
+  void drawStripes(SynthRng& rng, cv::Mat& img, const cv::Rect& r) const;
+
+  std::vector<cv::Mat> real_;
+  std::vector<std::string> real_names_;
+};
+
+std::string randomLabelText(SynthRng& rng);
+
+}  // namespace semloc
