@@ -1,0 +1,310 @@
+// Ground-truth boxes, change semantics, determinism, the dataset layout and its reader.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "semloc/io/dataset.h"
+#include "semloc/io/image.h"
+#include "semloc/synth/generator.h"
+#include "semloc/util/error.h"
+#include "synth/synth_test_util.h"
+
+namespace semloc {
+namespace {
+
+namespace fs = std::filesystem;
+using test::smallSynthOptions;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(SynthBoxes, BoxesContainVisiblePixelsAndLieInsideTheImage) {
+  const SynthGenerator gen(smallSynthOptions({"td_yaw", "iva_ARtag"}, 2, 4));
+  int boxes = 0;
+  for (size_t s = 0; s < gen.sessionCount(); ++s) {
+    for (int f = 0; f < gen.path(s).frames; ++f) {
+      const SynthFrame fr = gen.renderFrame(s, f);
+      for (const auto& [ids, gt] :
+           {std::pair{&fr.ids_gray, &fr.gt_gray}, std::pair{&fr.ids_raw, &fr.gt_raw}}) {
+        std::map<int, int> count;
+        for (int y = 0; y < ids->rows; ++y)
+          for (int x = 0; x < ids->cols; ++x) ++count[ids->at<uint16_t>(y, x)];
+        for (const GtBox& b : *gt) {
+          ++boxes;
+          EXPECT_GE(b.box.x, 0.f);
+          EXPECT_GE(b.box.y, 0.f);
+          EXPECT_LE(b.box.x + b.box.width, ids->cols);
+          EXPECT_LE(b.box.y + b.box.height, ids->rows);
+          EXPECT_GT(count[b.object_id], 0) << "box for an invisible object";
+          EXPECT_EQ(count[b.object_id], b.pixels);
+          for (int y = 0; y < ids->rows; ++y)
+            for (int x = 0; x < ids->cols; ++x)
+              if (ids->at<uint16_t>(y, x) == b.object_id) {
+                ASSERT_TRUE(x >= b.box.x && x <= b.box.x + b.box.width && y >= b.box.y &&
+                            y <= b.box.y + b.box.height)
+                    << "visible pixel (" << x << ", " << y << ") of object " << b.object_id
+                    << " outside its box";
+              }
+        }
+      }
+    }
+  }
+  EXPECT_GT(boxes, 20);
+}
+
+TEST(SynthBoxes, NoBoxForAFullyOccludedObject) {
+  const SynthGenerator gen(smallSynthOptions({"td_yaw"}, 2, 2));
+  const Session& s = gen.session(1);
+  const Rigid3 pose = gen.path(1).pose(0);
+  const SynthFrame before = gen.renderWith(s.state, s.lighting, pose, 1);
+  int labelled = 0;
+  for (const GtBox& b : before.gt_gray) labelled += b.class_id >= 0;
+  ASSERT_GT(labelled, 0);
+  // A big unlabelled screen 20 cm in front of the camera hides everything.
+  SceneState occluded = s.state;
+  SceneObject screen;
+  screen.id = 60000;
+  screen.kind = "stowage";
+  BoxPart p;
+  p.half = {3, 3, 0.01};
+  p.tex_front = p.tex_side = 0;
+  screen.parts.push_back(p);
+  screen.pose = pose;
+  screen.pose.translation() += pose.rotation().col(2) * 0.2;
+  occluded.objects.push_back(screen);
+  const SynthFrame after = gen.renderWith(occluded, s.lighting, pose, 1);
+  for (const GtBox& b : after.gt_gray)
+    EXPECT_LT(b.class_id, 0) << "box for occluded " << b.object_id;
+  for (const GtBox& b : after.gt_raw)
+    EXPECT_LT(b.class_id, 0) << "box for occluded " << b.object_id;
+}
+
+TEST(SynthChanges, NoneDiffersFromYear0OnlyByLightingAndNoise) {
+  SynthOptions o = smallSynthOptions({"td_roll", "iva_kibo_rot"}, 3, 2);
+  o.changes = ChangeLevel::kNone;
+  const SynthGenerator gen(o);
+  const SceneState& y0 = gen.world().year0;
+  for (size_t s = 1; s < gen.sessionCount(); ++s) {
+    const Session& q = gen.session(s);
+    EXPECT_TRUE(q.changes.empty());
+    ASSERT_EQ(q.state.objects.size(), y0.objects.size());
+    for (size_t i = 0; i < y0.objects.size(); ++i) {
+      EXPECT_EQ(q.state.objects[i].id, y0.objects[i].id);
+      EXPECT_TRUE(q.state.objects[i].pose.isApprox(y0.objects[i].pose, 0));
+    }
+    for (int f = 0; f < gen.path(s).frames; ++f) {
+      const SynthFrame a = gen.renderFrame(s, f);
+      const SynthFrame b = gen.renderWith(y0, Lighting{}, a.T_world_cam, 99);
+      EXPECT_EQ(cv::countNonZero(a.ids_raw != b.ids_raw), 0);
+      EXPECT_EQ(cv::countNonZero(a.ids_gray != b.ids_gray), 0);
+      EXPECT_GT(cv::norm(a.gray, b.gray, cv::NORM_L1), 0.0);  // lighting and noise differ
+    }
+  }
+}
+
+TEST(SynthChanges, HeavyChangesExactlyTheListedObjects) {
+  SynthOptions o = smallSynthOptions({"td_yaw", "iva_kibo_trans", "iva_ARtag"}, 3, 2);
+  o.changes = ChangeLevel::kHeavy;
+  const SynthGenerator gen(o);
+  const SceneState& y0 = gen.world().year0;
+  int changed_seen = 0;
+  for (size_t s = 1; s < gen.sessionCount(); ++s) {
+    const Session& q = gen.session(s);
+    const std::set<int> changed = q.changedIds();
+    EXPECT_GE(changed.size(), 4u) << q.name;
+    bool flipped = false, moved = false, added = false, removed = false;
+    for (const auto& c : q.changes) {
+      flipped |= c.change == "flipped";
+      moved |= c.change == "moved";
+      added |= c.change == "added";
+      removed |= c.change == "removed";
+    }
+    EXPECT_TRUE(flipped && moved && added && removed) << q.name;
+    // Objects not listed are untouched.
+    for (const SceneObject& o0 : y0.objects) {
+      const SceneObject* oq = q.state.find(o0.id);
+      if (changed.count(o0.id)) continue;
+      ASSERT_NE(oq, nullptr) << o0.name << " vanished without being listed";
+      EXPECT_TRUE(oq->pose.isApprox(o0.pose, 0)) << o0.name << " moved without being listed";
+    }
+    for (const SceneObject& oq : q.state.objects)
+      if (!y0.find(oq.id)) {
+        EXPECT_TRUE(changed.count(oq.id)) << oq.name << " added, not listed";
+      }
+    // Object-id renders differ only where a listed object is (or was).
+    std::set<int> differing;
+    for (int f = 0; f < gen.path(s).frames; ++f) {
+      const SynthFrame a = gen.renderFrame(s, f);
+      const SynthFrame b = gen.renderWith(y0, q.lighting, a.T_world_cam, 1);
+      for (int y = 0; y < a.ids_raw.rows; ++y)
+        for (int x = 0; x < a.ids_raw.cols; ++x) {
+          const int ia = a.ids_raw.at<uint16_t>(y, x), ib = b.ids_raw.at<uint16_t>(y, x);
+          if (ia == ib) continue;
+          ASSERT_TRUE(changed.count(ia) || changed.count(ib))
+              << q.name << " frame " << f << ": pixel (" << x << ", " << y << ") changed from "
+              << ib << " to " << ia << ", neither listed in changes.json";
+          if (changed.count(ia)) differing.insert(ia);
+          if (changed.count(ib)) differing.insert(ib);
+        }
+    }
+    changed_seen += static_cast<int>(differing.size());
+    EXPECT_GE(differing.size(), 2u) << q.name << ": the changes should be in view";
+  }
+  EXPECT_GT(changed_seen, 6);
+}
+
+TEST(SynthDataset, SameSeedSameFilesDifferentSeedDifferentScene) {
+  test::TempDir tmp;
+  SynthOptions o = smallSynthOptions({"td_roll", "iva_ARtag"}, 2, 3);
+  o.stats_frames = 1;
+  generateSynthDataset(o, tmp / "a");
+  o.threads = 1;  // output must not depend on the thread count
+  generateSynthDataset(o, tmp / "b");
+  o.seed = 2;
+  generateSynthDataset(o, tmp / "c");
+  int files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(tmp / "a")) {
+    if (!e.is_regular_file()) continue;
+    const fs::path rel = fs::relative(e.path(), tmp / "a");
+    ASSERT_TRUE(fs::exists(tmp / "b" / rel)) << rel;
+    EXPECT_EQ(slurp(e.path()), slurp(tmp / "b" / rel)) << rel << " differs with the same seed";
+    ++files;
+  }
+  EXPECT_GT(files, 20);
+  const auto sa = nlohmann::json::parse(slurp(tmp / "a" / "scene.json"));
+  const auto sc = nlohmann::json::parse(slurp(tmp / "c" / "scene.json"));
+  EXPECT_NE(sa["objects"].dump(), sc["objects"].dump());
+  const std::string img =
+      "td_roll/gray/" + std::to_string(SynthGenerator(o).timestamp(1, 0)) + ".png";
+  EXPECT_NE(slurp(tmp / "a" / img), slurp(tmp / "c" / img));
+}
+
+class SynthWritten : public ::testing::Test {
+ protected:
+  struct Folder {
+    fs::path path;
+  };
+  static void SetUpTestSuite() {
+    dir_ = new Folder{fs::temp_directory_path() /
+                      ("semloc_test_SynthWritten_" + std::to_string(::getpid()))};
+    fs::remove_all(dir_->path);
+    SynthOptions o = smallSynthOptions({"td_pitch", "iva_ARtag"}, 3, 4);
+    generateSynthDataset(o, dir_->path);
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(dir_->path);
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static inline Folder* dir_ = nullptr;
+};
+
+TEST_F(SynthWritten, LayoutIsTheAstrobeeProcessedLayout) {
+  const fs::path root = dir_->path;
+  ASSERT_TRUE(fs::exists(root / "scene.json"));
+  const auto scene = nlohmann::json::parse(slurp(root / "scene.json"));
+  EXPECT_EQ(scene["generator"]["version"], kSynthGeneratorVersion);
+  for (const char* seq : {"map_survey", "td_pitch", "iva_ARtag"}) {
+    for (const char* f :
+         {"gray.txt", "groundtruth.txt", "distorted_calib.txt", "undistorted_calib.txt",
+          "detections_gt.json", "detections.json", "changes.json"})
+      EXPECT_TRUE(fs::exists(root / seq / f)) << seq << "/" << f;
+    const auto list = readImageList(root / seq / "gray.txt");
+    ASSERT_FALSE(list.empty());
+    for (const auto& [ts, rel] : list) {
+      EXPECT_EQ(rel, "gray/" + std::to_string(ts) + ".png");
+      EXPECT_EQ(imageSize(root / seq / rel), cv::Size(640, 440));
+      EXPECT_EQ(imageSize(root / seq / "gray_raw" / (std::to_string(ts) + ".png")),
+                cv::Size(640, 480));
+    }
+    const Trajectory gt = readTrajectory(root / seq / "groundtruth.txt");
+    EXPECT_EQ(gt.size(), list.size());
+    const DetectionSet det = loadDetections(root / seq / "detections.json");
+    EXPECT_TRUE(det.meta.contains("rates"));
+  }
+  // 5 Hz timestamps.
+  const Trajectory gt = readTrajectory(root / "td_pitch" / "groundtruth.txt");
+  EXPECT_EQ(gt[1].timestamp_ns - gt[0].timestamp_ns, 200000000);
+}
+
+TEST_F(SynthWritten, ReaderReadsBothImageFolders) {
+  const fs::path root = dir_->path;
+  const auto seqs = listSequences(root);
+  EXPECT_EQ(seqs.size(), 3u);
+  const SequenceData g = readSequence(root / "td_pitch");
+  ASSERT_TRUE(g.camera.has_value());
+  EXPECT_EQ(g.camera->model, CameraModel::kPinhole);
+  EXPECT_EQ(g.camera->width, 640);
+  EXPECT_EQ(g.camera->height, 440);
+  EXPECT_DOUBLE_EQ(g.camera->cx, 319.5);
+  EXPECT_EQ(g.frames.size(), 3u);
+  EXPECT_TRUE(g.has_groundtruth);
+  for (const auto& f : g.frames) {
+    EXPECT_TRUE(f.T_world_cam.has_value());
+    EXPECT_TRUE(fs::exists(f.image));
+  }
+  ASSERT_TRUE(g.detections.has_value());
+  EXPECT_TRUE(g.detections->contains(g.frames[0].key));
+  SequenceReadOptions ro;
+  ro.image_folder = "gray_raw";
+  const SequenceData r = readSequence(root / "td_pitch", ro);
+  ASSERT_TRUE(r.camera.has_value());
+  EXPECT_EQ(r.camera->model, CameraModel::kFov);
+  EXPECT_EQ(r.camera->height, 480);
+  EXPECT_NEAR(r.camera->w, Camera::astrobeeNavCam().w, 1e-6);
+  EXPECT_TRUE(r.detections->contains(r.frames[0].key));
+  EXPECT_THROW(readSequence(root / "nope"), InputError);
+}
+
+TEST_F(SynthWritten, GroundTruthFileMatchesTheRenders) {
+  SynthOptions o = smallSynthOptions({"td_pitch", "iva_ARtag"}, 3, 4);
+  const SynthGenerator gen(o);
+  const DetectionSet gt = loadDetections(dir_->path / "iva_ARtag" / "detections_gt.json");
+  const SynthFrame f = gen.renderFrame(2, 1);
+  const auto& boxes = gt.find("gray/" + std::to_string(f.timestamp_ns) + ".png");
+  size_t labelled = 0;
+  for (const GtBox& b : f.gt_gray) labelled += b.class_id >= 0;
+  EXPECT_EQ(boxes.size(), labelled);
+  EXPECT_GT(labelled, 0u);  // the dock at least
+}
+
+TEST(SynthCli, WritesADatasetAndRejectsBadOptions) {
+  test::TempDir tmp;
+  const std::string cli = SEMLOC_CLI;
+  const std::string tex = test::haveShared() ? "" : " --textures ''";
+  const std::string ok = cli + " synth --out " + (tmp / "d").string() +
+                         " --frames 2 --map-frames 2 --sequences td_yaw --stats-frames 0" + tex +
+                         " > " + (tmp / "log").string() + " 2>&1";
+  EXPECT_EQ(std::system(ok.c_str()), 0) << slurp(tmp / "log");
+  EXPECT_TRUE(fs::exists(tmp / "d" / "td_yaw" / "gray.txt"));
+  EXPECT_NE(slurp(tmp / "log").find("wrote 2 sequences"), std::string::npos);
+  for (const char* bad :
+       {" --size 800x600", " --sequences td_nope", " --changes some", " --frames 0"}) {
+    const std::string cmd =
+        cli + " synth --out " + (tmp / "e").string() + bad + " > /dev/null 2>&1";
+    const int rc = std::system(cmd.c_str());
+    EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) != 0) << bad;
+  }
+}
+
+TEST(SynthTextures, ProceduralFallbackWithoutRealImages) {
+  const TextureFactory f("/nonexistent/folder");
+  EXPECT_FALSE(f.usesRealImages());
+  SynthRng rng(1);
+  const cv::Mat panel = f.rackPanel(rng, 555, 1050);
+  cv::Scalar mean, sd;
+  cv::meanStdDev(panel, mean, sd);
+  EXPECT_GT(sd[0], 20.0);
+  SynthRng a(5), b(5);
+  EXPECT_EQ(cv::norm(f.rackPanel(a, 300, 300), f.rackPanel(b, 300, 300), cv::NORM_L1), 0.0);
+}
+
+}  // namespace
+}  // namespace semloc
