@@ -3,7 +3,9 @@
 #include <sstream>
 
 #include "commands.h"
+#include "semloc/synth/contact_sheet.h"
 #include "semloc/synth/generator.h"
+#include "semloc/util/atomic_file.h"
 
 namespace semloc::cli {
 
@@ -21,6 +23,7 @@ struct SynthArgs {
   int threads = 0;
   int stats_frames = SynthOptions{}.stats_frames;
   std::string textures = std::string(SEMLOC_DEFAULT_TEXTURE_DIR);
+  std::string contact_sheet;
 };
 
 void runSynth(const SynthArgs& a) {
@@ -43,6 +46,10 @@ void runSynth(const SynthArgs& a) {
   o.texture_dir = a.textures;
   const SynthSummary s = generateSynthDataset(o, a.out, terminalProgress("synth"));
   std::cout << s.toText();
+  if (!a.contact_sheet.empty()) {
+    writeImageAtomic(a.contact_sheet, makeContactSheet(a.out));
+    std::cout << "wrote " << a.contact_sheet << "\n";
+  }
 }
 
 }  // namespace
@@ -68,6 +75,8 @@ void registerSynth(CLI::App& app) {
                   "Frames per sequence for the realism statistics (0 = off)");
   cmd->add_option("--textures", args->textures,
                   "Folder of real ISS images for wall textures (missing = procedural)");
+  cmd->add_option("--contact-sheet", args->contact_sheet,
+                  "Also write a contact sheet (PNG/JPEG) of map and query frames with their boxes");
   cmd->callback([args] { runSynth(*args); });
 }
 

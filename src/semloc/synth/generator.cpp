@@ -6,6 +6,7 @@
 #include <cmath>
 #include <exception>
 #include <iomanip>
+#include <map>
 #include <mutex>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
@@ -371,10 +372,14 @@ SynthSummary SynthGenerator::write(const fs::path& out,
     // A moved object seen by the map at its old place: match the query frame that sees it best
     // against the map frame that saw it best, keep matches on the object, fit a homography.
     cv::BFMatcher matcher(cv::NORM_L2);
+    std::map<int, std::pair<SynthFrame, Features>> map_cache;
     for (size_t s = 1; s < sessions_.size(); ++s) {
       if (sessions_[s].level != ChangeLevel::kHeavy) continue;
+      int tried = 0;
       for (const ObjectChange& c : sessions_[s].changes) {
-        if (c.change != "moved" || c.class_id < 0) continue;
+        // The first moves of a session are the objects moved into its view.
+        if (c.change != "moved" || c.class_id < 0 || tried >= 2) continue;
+        ++tried;
         auto best = [&](size_t sess) {
           int bf = -1, bv = 0;
           for (size_t f = 0; f < records[sess].size(); ++f) {
@@ -386,8 +391,14 @@ SynthSummary SynthGenerator::write(const fs::path& out,
         };
         const int qf = best(s), mf = best(0);
         if (qf < 0 || mf < 0) continue;
-        const SynthFrame q = renderFrame(s, qf), m = renderFrame(0, mf);
-        const Features fq = sift->extract(q.gray), fm = sift->extract(m.gray);
+        const SynthFrame q = renderFrame(s, qf);
+        const Features fq = sift->extract(q.gray);
+        if (!map_cache.count(mf)) {
+          SynthFrame m = renderFrame(0, mf);
+          Features feats = sift->extract(m.gray);
+          map_cache.emplace(mf, std::make_pair(std::move(m), std::move(feats)));
+        }
+        const Features& fm = map_cache.at(mf).second;
         if (fq.size() < 8 || fm.size() < 8) continue;
         std::vector<std::vector<cv::DMatch>> knn;
         matcher.knnMatch(fq.descriptors, fm.descriptors, knn, 2);

@@ -289,13 +289,13 @@ SynthWorld buildSynthWorld(uint64_t seed, const TextureFactory& textures) {
     s.objects.push_back(std::move(dock));
   }
   for (int wall = 0; wall < 4; ++wall)
-    for (int i = 0; i < 6; ++i)
+    for (int i = 0; i < 8; ++i)
       add("handrail", wall, uniform(rng, 0.6, L - 0.6), i % 2 ? 0.22 : w.walls[wall].height - 0.22,
           0.3);
-  for (int i = 0; i < 7; ++i)
+  for (int i = 0; i < 16; ++i)
     add("vent", std::array<int, 3>{0, 1, 3}[i % 3], uniform(rng, 0.5, L - 0.5),
         uniform(rng, 0.4, 1.7), 0.4);
-  for (int i = 0; i < 14; ++i)
+  for (int i = 0; i < 26; ++i)
     add("sign", i % 4, uniform(rng, 0.4, L - 0.4), uniform(rng, 0.3, 1.8), 0.4);
   add("sign", 4, 0.35, 0.35, 0.1);
   add("sign", 5, 1.75, 0.35, 0.1);

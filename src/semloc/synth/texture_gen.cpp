@@ -269,7 +269,15 @@ cv::Mat TextureFactory::plain(SynthRng& rng, int w, int h, int base, double nois
 
 cv::Mat TextureFactory::handrail(SynthRng& rng) const {
   // ISS handrails: painted bars with a few darker bands.
-  cv::Mat img = plain(rng, 128, 16, uniformInt(rng, 120, 160), 3);
+  cv::Mat img = plain(rng, 256, 16, uniformInt(rng, 120, 160), 3);
+  // Painted bands and a small part-number label, as on the station's handrails.
+  for (int k = 0; k < 3; ++k) {
+    const int x = uniformInt(rng, 10, 230);
+    cv::rectangle(img, cv::Rect(x, 0, uniformInt(rng, 4, 12), 16),
+                  cv::Scalar(uniformInt(rng, 40, 80)), cv::FILLED);
+  }
+  cv::putText(img, std::to_string(uniformInt(rng, 100, 999)), cv::Point(100, 12),
+              cv::FONT_HERSHEY_PLAIN, 0.8, cv::Scalar(30), 1, cv::LINE_AA);
   return img;
 }
 
@@ -358,7 +366,7 @@ cv::Mat TextureFactory::cargoBag(SynthRng& rng, int w, int h) const {
   }
   for (int l = 0; l < 4; ++l)
     drawLabel(rng, img, cv::Point(uniformInt(rng, 10, w - 150), uniformInt(rng, h / 2, h - 40)),
-              uniformInt(rng, 12, 20));
+              uniformInt(rng, 8, 13));
   drawRivets(rng, img, cv::Rect(0, 0, w, h));
   return img;
 }
