@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "semloc/io/dataset.h"
@@ -292,6 +293,24 @@ TEST(SynthCli, WritesADatasetAndRejectsBadOptions) {
     const int rc = std::system(cmd.c_str());
     EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) != 0) << bad;
   }
+}
+
+TEST(SynthRender, MotionBlurSmoothsMovingFramesAndKeepsGeometry) {
+  SynthOptions o = smallSynthOptions({"ff_return_journey_forward"}, 4, 2);
+  o.noise_sigma = 0;
+  const SynthGenerator sharp(o);
+  o.motion_blur_samples = 4;
+  o.exposure_s = 0.15;
+  const SynthGenerator blurred(o);
+  const SynthFrame a = sharp.renderFrame(1, 2), b = blurred.renderFrame(1, 2);
+  EXPECT_TRUE(a.T_world_cam.isApprox(b.T_world_cam));
+  EXPECT_EQ(cv::countNonZero(a.ids_raw != b.ids_raw), 0);  // ids at the frame time
+  auto energy = [](const cv::Mat& img) {
+    cv::Mat lap;
+    cv::Laplacian(img, lap, CV_32F);
+    return cv::norm(lap, cv::NORM_L1);
+  };
+  EXPECT_LT(energy(b.gray), 0.9 * energy(a.gray));
 }
 
 TEST(SynthTextures, ProceduralFallbackWithoutRealImages) {

@@ -164,8 +164,7 @@ Session makeQuerySession(SynthWorld& world, const TextureFactory& textures,
     std::vector<int> cands;
     for (const auto& o : s.state.objects)
       if ((o.kind == "cargo_bag" || o.kind == "laptop") &&
-          std::find(moved.begin(), moved.end(), o.id) == moved.end() && far_from_focus(o, 3.0) &&
-          o.id < 100000)
+          std::find(moved.begin(), moved.end(), o.id) == moved.end() && far_from_focus(o, 3.0))
         cands.push_back(o.id);
     for (int id : cands) {
       if (!chance(rng, 0.4)) continue;

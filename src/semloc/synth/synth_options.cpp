@@ -81,8 +81,7 @@ nlohmann::json SynthOptions::toJson() const {
           {"rate_hz", rate_hz},
           {"motion_blur_samples", motion_blur_samples},
           {"exposure_s", exposure_s},
-          {"noise_sigma", noise_sigma},
-          {"real_textures", !texture_dir.empty()}};
+          {"noise_sigma", noise_sigma}};
 }
 
 uint64_t mixSeed(uint64_t seed, uint64_t a, uint64_t b, uint64_t c) {
