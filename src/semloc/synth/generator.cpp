@@ -64,7 +64,7 @@ struct FrameRecord {
   std::vector<Detection> gt_gray, gt_raw, det_gray, det_raw;
   std::vector<int> visible;
   bool sampled = false;
-  int kp = 0, kp_wall = 0, kp_static = 0, kp_changed = 0;
+  int kp = 0, kp_wall = 0, kp_static = 0, kp_changed = 0, wall_px = 0, px = 0;
 };
 
 }  // namespace
@@ -73,6 +73,12 @@ std::string RealismStats::toText() const {
   std::ostringstream s;
   s << "realism statistics (SIFT on " << frames << " sampled gray/ frames):\n"
     << "  features per frame                  " << num(features_per_frame, 1) << "\n"
+    << "  features per megapixel              " << num(features_per_mpix, 0);
+  if (real_features_per_mpix > 0)
+    s << "  (real ISS images: " << num(real_features_per_mpix, 0) << ")";
+  s << "\n"
+    << "  on walls / on objects, per megapx   " << num(wall_features_per_mpix, 0) << " / "
+    << num(object_features_per_mpix, 0) << "\n"
     << "  share on module walls               " << num(100 * wall_share, 1) << " %\n"
     << "  share inside static-class boxes     " << num(100 * static_box_share, 1)
     << " %  (target 15-45 %)\n";
@@ -88,6 +94,10 @@ std::string RealismStats::toText() const {
 nlohmann::json RealismStats::toJson() const {
   return {{"frames", frames},
           {"features_per_frame", features_per_frame},
+          {"features_per_mpix", features_per_mpix},
+          {"real_features_per_mpix", real_features_per_mpix},
+          {"wall_features_per_mpix", wall_features_per_mpix},
+          {"object_features_per_mpix", object_features_per_mpix},
           {"wall_share", wall_share},
           {"static_box_share", static_box_share},
           {"changed_share_heavy", changed_share_heavy},
@@ -276,6 +286,8 @@ SynthSummary SynthGenerator::write(const fs::path& out,
         if (r.sampled && sift) {
           const Features feats = sift->extract(f.gray);
           r.kp = static_cast<int>(feats.size());
+          r.px = static_cast<int>(f.ids_gray.total());
+          r.wall_px = r.px - cv::countNonZero(f.ids_gray);
           for (const cv::KeyPoint& k : feats.keypoints) {
             const int x = std::clamp(static_cast<int>(std::lround(k.pt.x)), 0, f.gray.cols - 1);
             const int y = std::clamp(static_cast<int>(std::lround(k.pt.y)), 0, f.gray.rows - 1);
@@ -352,6 +364,7 @@ SynthSummary SynthGenerator::write(const fs::path& out,
   RealismStats& st = summary.stats;
   if (sift) {
     long kp = 0, wall = 0, stat = 0;
+    double wall_px = 0, obj_px = 0;
     double changed_sum = 0;
     for (size_t s = 0; s < sessions_.size(); ++s)
       for (const FrameRecord& r : records[s]) {
@@ -360,13 +373,27 @@ SynthSummary SynthGenerator::write(const fs::path& out,
         kp += r.kp;
         wall += r.kp_wall;
         stat += r.kp_static;
+        wall_px += r.wall_px;
+        obj_px += r.px - r.wall_px;
         if (s > 0 && sessions_[s].level == ChangeLevel::kHeavy && r.kp > 0) {
           changed_sum += static_cast<double>(r.kp_changed) / r.kp;
           ++st.heavy_frames;
         }
       }
     st.features_per_frame = st.frames ? static_cast<double>(kp) / st.frames : 0;
+    st.features_per_mpix = st.features_per_frame / (gray_cam_.width * gray_cam_.height * 1e-6);
+    {
+      long real_kp = 0;
+      double real_px = 0;
+      for (const cv::Mat& img : textures_->realImages()) {
+        real_kp += static_cast<long>(sift->extract(img).size());
+        real_px += static_cast<double>(img.total());
+      }
+      st.real_features_per_mpix = real_px > 0 ? real_kp / (real_px * 1e-6) : 0;
+    }
     st.wall_share = kp ? static_cast<double>(wall) / kp : 0;
+    st.wall_features_per_mpix = wall_px > 0 ? wall / (wall_px * 1e-6) : 0;
+    st.object_features_per_mpix = obj_px > 0 ? (kp - wall) / (obj_px * 1e-6) : 0;
     st.static_box_share = kp ? static_cast<double>(stat) / kp : 0;
     st.changed_share_heavy = st.heavy_frames ? changed_sum / st.heavy_frames : 0;
     // A moved object seen by the map at its old place: match the query frame that sees it best

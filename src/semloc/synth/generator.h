@@ -32,9 +32,13 @@ struct SynthFrame {
 struct RealismStats {
   int frames = 0;  // sampled frames
   double features_per_frame = 0;
-  double wall_share = 0;           // features on module walls (no object)
-  double static_box_share = 0;     // features inside ground-truth boxes of static classes
-  double changed_share_heavy = 0;  // mean over heavy query frames: features on changed objects
+  double features_per_mpix = 0;         // synthetic gray/ frames
+  double wall_features_per_mpix = 0;    // features on walls per megapixel of wall
+  double object_features_per_mpix = 0;  // features on objects per megapixel of objects
+  double real_features_per_mpix = 0;    // the real ISS images the walls are made of (0 = none)
+  double wall_share = 0;                // features on module walls (no object)
+  double static_box_share = 0;          // features inside ground-truth boxes of static classes
+  double changed_share_heavy = 0;       // mean over heavy query frames: features on changed objects
   int heavy_frames = 0;
   int moved_object_inliers = 0;  // best homography inlier count on a moved object vs the map
   std::string moved_object_sequence, moved_object_name;

@@ -36,7 +36,7 @@ struct SynthOptions {
   double exposure_s = 0.03;     // exposure time for motion blur
   double noise_sigma = 1.5;     // read noise (gray levels); shot noise adds to it
   int threads = 0;              // 0 = all cores; output does not depend on it
-  int stats_frames = 12;        // realism statistics: frames sampled per sequence (0 = off)
+  int stats_frames = 8;         // realism statistics: frames sampled per sequence (0 = off)
   std::string texture_dir;      // real ISS images for wall textures; empty/missing = procedural
 
   void Check() const;  // throws OptionError

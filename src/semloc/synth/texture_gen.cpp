@@ -101,8 +101,9 @@ cv::Mat TextureFactory::proceduralPatch(SynthRng& rng, int w, int h) const {
 cv::Mat TextureFactory::realPatch(SynthRng& rng, int w, int h) const {
   if (real_.empty()) return proceduralPatch(rng, w, h);
   const cv::Mat& src = real_[uniformInt(rng, 0, static_cast<int>(real_.size()) - 1)];
-  // Source pixels per texel: the real images show walls at roughly 1.5-3 mm per pixel.
-  double s = uniform(rng, 0.7, 1.4);
+  // Source pixels per texel: the real nav_cam images show the racks at about 3 mm per pixel, so
+  // 0.5-0.95 source pixels per 2 mm texel keeps their scale (and their feature density).
+  double s = uniform(rng, 0.5, 0.95);
   int cw = static_cast<int>(w * s), ch = static_cast<int>(h * s);
   const double fit = std::min({1.0, (src.cols - 2.0) / cw, (src.rows - 2.0) / ch});
   cw = std::max(8, static_cast<int>(cw * fit));
@@ -223,7 +224,7 @@ cv::Mat TextureFactory::rackPanel(SynthRng& rng, int w, int h) const {
           }
         }
         cv::rectangle(img, cell, cv::Scalar(35), 3, cv::LINE_AA);  // groove
-        if (chance(rng, 0.7)) drawRivets(rng, img, cell);
+        if (chance(rng, 0.4)) drawRivets(rng, img, cell);
         const int labels = uniformInt(rng, 0, 2);
         for (int l = 0; l < labels; ++l)
           drawLabel(rng, img,
@@ -271,13 +272,11 @@ cv::Mat TextureFactory::handrail(SynthRng& rng) const {
   // ISS handrails: painted bars with a few darker bands.
   cv::Mat img = plain(rng, 256, 16, uniformInt(rng, 120, 160), 3);
   // Painted bands and a small part-number label, as on the station's handrails.
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 2; ++k) {
     const int x = uniformInt(rng, 10, 230);
     cv::rectangle(img, cv::Rect(x, 0, uniformInt(rng, 4, 12), 16),
                   cv::Scalar(uniformInt(rng, 40, 80)), cv::FILLED);
   }
-  cv::putText(img, std::to_string(uniformInt(rng, 100, 999)), cv::Point(100, 12),
-              cv::FONT_HERSHEY_PLAIN, 0.8, cv::Scalar(30), 1, cv::LINE_AA);
   return img;
 }
 
@@ -285,7 +284,7 @@ cv::Mat TextureFactory::vent(SynthRng& rng) const {
   cv::Mat img(100, 150, CV_8U, cv::Scalar(uniformInt(rng, 150, 180)));
   cv::rectangle(img, cv::Rect(0, 0, 150, 100), cv::Scalar(90), 4);
   for (int y = 14; y < 88; y += 8)
-    cv::rectangle(img, cv::Rect(14, y, 122, 4), cv::Scalar(45), cv::FILLED, cv::LINE_AA);
+    cv::rectangle(img, cv::Rect(14, y, 122, 4), cv::Scalar(105), cv::FILLED, cv::LINE_AA);
   return img;
 }
 
@@ -390,7 +389,7 @@ cv::Mat TextureFactory::laptopScreen(SynthRng& rng) const {
     img(rr).setTo(cv::Scalar(uniformInt(rng, 120, 220)));
     for (int y = rr.y + 8; y < rr.br().y - 3; y += 6)
       cv::line(img, cv::Point(rr.x + 4, y), cv::Point(rr.x + uniformInt(rng, 8, rr.width - 4), y),
-               cv::Scalar(30), 1);
+               cv::Scalar(90), 1);
   }
   return img;
 }
@@ -399,7 +398,7 @@ cv::Mat TextureFactory::laptopBase(SynthRng& rng) const {
   cv::Mat img = plain(rng, 170, 120, 60, 4);
   for (int y = 20; y < 80; y += 9)
     for (int x = 15; x < 155; x += 10)
-      cv::rectangle(img, cv::Rect(x, y, 8, 7), cv::Scalar(35), cv::FILLED);
+      cv::rectangle(img, cv::Rect(x, y, 8, 7), cv::Scalar(48), cv::FILLED);
   return img;
 }
 

@@ -26,6 +26,7 @@ class TextureFactory {
   explicit TextureFactory(const std::filesystem::path& real_image_dir);
   bool usesRealImages() const { return !real_.empty(); }
   const std::vector<std::string>& realImageNames() const { return real_names_; }
+  const std::vector<cv::Mat>& realImages() const { return real_; }
 
   cv::Mat rackPanel(SynthRng& rng, int w, int h) const;
   cv::Mat endWall(SynthRng& rng, int w, int h) const;
