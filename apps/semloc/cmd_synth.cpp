@@ -22,7 +22,7 @@ struct SynthArgs {
   int motion_blur = 1;
   int threads = 0;
   int stats_frames = SynthOptions{}.stats_frames;
-  std::string textures = std::string(SEMLOC_DEFAULT_TEXTURE_DIR);
+  std::string textures = SynthOptions{}.texture_dir;
   std::string contact_sheet;
 };
 

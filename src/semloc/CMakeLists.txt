@@ -10,3 +10,6 @@ target_link_libraries(semloc
   PUBLIC ${OpenCV_LIBS} Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE semloc_warnings yaml-cpp)
 target_include_directories(semloc SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+# Real ISS images for the synthetic benchmark's wall textures (procedural when absent).
+target_compile_definitions(semloc PRIVATE
+  SEMLOC_DEFAULT_TEXTURE_DIR="${SEMLOC_SHARED_DIR}/data/iss-real")

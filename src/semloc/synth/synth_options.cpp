@@ -37,6 +37,14 @@ const std::vector<std::string>& synthSequenceNames() {
   return names;
 }
 
+std::string defaultSynthTextureDir() {
+#ifdef SEMLOC_DEFAULT_TEXTURE_DIR
+  return SEMLOC_DEFAULT_TEXTURE_DIR;
+#else
+  return "";
+#endif
+}
+
 void parseSynthSize(const std::string& text, int& width, int& height) {
   if (text == "640x480") {
     width = 640;

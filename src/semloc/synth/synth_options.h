@@ -22,6 +22,9 @@ const std::vector<std::string>& synthSequenceNames();
 // The mapping sequence's folder name.
 inline const char* kMapSequenceName = "map_survey";
 
+// The folder of real ISS images configured at build time (SEMLOC_SHARED_DIR/data/iss-real).
+std::string defaultSynthTextureDir();
+
 // Settings of `semloc synth`. The defaults are the main job's dataset.
 struct SynthOptions {
   uint64_t seed = 1;
@@ -37,7 +40,9 @@ struct SynthOptions {
   double noise_sigma = 1.5;     // read noise (gray levels); shot noise adds to it
   int threads = 0;              // 0 = all cores; output does not depend on it
   int stats_frames = 8;         // realism statistics: frames sampled per sequence (0 = off)
-  std::string texture_dir;      // real ISS images for wall textures; empty/missing = procedural
+  // Real ISS images for the wall textures (default: ../shared/data/iss-real as configured at
+  // build time); empty or missing = procedural textures (a different dataset).
+  std::string texture_dir = defaultSynthTextureDir();
 
   void Check() const;  // throws OptionError
   nlohmann::json toJson() const;
