@@ -72,7 +72,7 @@ void registerRelpose(CLI::App& app) {
       ->check(CLI::IsMember({"baseline", "pre", "post"}))
       ->capture_default_str();
   cmd->add_flag("--static-only", args->static_only, "pre/post: static classes only");
-  cmd->add_option("--features", args->features, "Feature extractor: sift | orb | akaze")
+  cmd->add_option("--features", args->features, "Feature extractor: sift | orb | akaze | surf")
       ->capture_default_str();
   cmd->add_option("--ratio", args->ratio, "Ratio-test threshold")->capture_default_str();
   cmd->add_flag("--mutual", args->mutual, "Keep only mutual nearest neighbours");

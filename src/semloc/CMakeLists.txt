@@ -10,3 +10,10 @@ target_link_libraries(semloc
   PUBLIC ${OpenCV_LIBS} Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE semloc_warnings yaml-cpp)
 target_include_directories(semloc SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+# Optional TBB multi-threading of SURF (off at run time unless SurfOptions::threads > 1).
+find_package(TBB QUIET)
+if(TBB_FOUND)
+  target_link_libraries(semloc PRIVATE TBB::tbb)
+  target_compile_definitions(semloc PUBLIC SEMLOC_HAVE_TBB=1)
+endif()

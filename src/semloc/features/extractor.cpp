@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "semloc/features/opencv_extractor.h"
+#include "semloc/features/surf/surf_extractor.h"
 #include "semloc/util/error.h"
 
 namespace semloc {
@@ -36,10 +37,11 @@ ExtractorOptions ExtractorOptions::fromJson(const nlohmann::json& j) {
   return o;
 }
 
-std::vector<std::string> extractorNames() { return {"sift", "orb", "akaze"}; }
+std::vector<std::string> extractorNames() { return {"sift", "orb", "akaze", "surf"}; }
 
 std::unique_ptr<FeatureExtractor> createExtractor(const ExtractorOptions& options) {
   options.Check();
+  if (options.name == "surf") return std::make_unique<SurfExtractor>(options);
   return std::make_unique<OpenCvExtractor>(options);
 }
 

@@ -21,7 +21,7 @@ struct Features {
 
 // Settings of a feature extractor. Every field has a default; `name` selects the algorithm.
 struct ExtractorOptions {
-  std::string name = "sift";  // sift | orb | akaze (and surf when built in)
+  std::string name = "sift";  // sift | orb | akaze | surf
   int max_features = 0;        // sift/orb: keep the N best (0 = all for sift, 5000 for orb)
   double threshold = -1;       // algorithm's own detector threshold; < 0 = its default
   bool upright = false;        // no orientation (where the algorithm supports it)

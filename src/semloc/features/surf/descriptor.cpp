@@ -1,0 +1,208 @@
+#include "semloc/features/surf/descriptor.h"
+
+#include <cfloat>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+namespace semloc::surf {
+
+namespace {
+
+constexpr int kOriRadius = 6;
+constexpr float kOriSigma = 2.5f;
+constexpr int kPatch = 20;
+constexpr float kDescSigma = 3.3f;
+constexpr int kOriWindow = 60;
+constexpr int kOriStep = 5;
+
+// A normalised 1D Gaussian of n taps centred at (n - 1) / 2.
+std::vector<float> gaussian(int n, float sigma) {
+  std::vector<double> g(n);
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = i - (n - 1) * 0.5;
+    g[i] = std::exp(-x * x / (2.0 * sigma * sigma));
+    sum += g[i];
+  }
+  std::vector<float> out(n);
+  for (int i = 0; i < n; ++i) out[i] = static_cast<float>(g[i] / sum);
+  return out;
+}
+
+float degrees(float y, float x) {
+  if (x == 0 && y == 0) return 0.f;
+  float a = static_cast<float>(std::atan2(y, x) * (180.0 / CV_PI));
+  if (a < 0) a += 360.f;
+  if (a >= 360.f) a -= 360.f;
+  return a;
+}
+
+}  // namespace
+
+SurfDescriber::SurfDescriber(bool extended, bool upright) : extended_(extended), upright_(upright) {
+  const auto g = gaussian(2 * kOriRadius + 1, kOriSigma);
+  for (int i = -kOriRadius; i <= kOriRadius; ++i)
+    for (int j = -kOriRadius; j <= kOriRadius; ++j)
+      if (i * i + j * j <= kOriRadius * kOriRadius) {
+        ori_points_.emplace_back(i, j);
+        ori_weights_.push_back(g[i + kOriRadius] * g[j + kOriRadius]);
+      }
+  const auto d = gaussian(kPatch, kDescSigma);
+  for (int i = 0; i < kPatch; ++i)
+    for (int j = 0; j < kPatch; ++j) desc_weights_[i * kPatch + j] = d[i] * d[j];
+}
+
+bool SurfDescriber::orient(const IntegralImage& integral, cv::KeyPoint& kp) const {
+  const float s = kp.size * 1.2f / 9.0f;
+  const int wav = 2 * cvRound(2 * s);  // Haar wavelet side, even
+  if (integral.rows() + 1 < wav || integral.cols() + 1 < wav) return false;
+  if (upright_) {
+    kp.angle = 270.f;
+    return true;
+  }
+  const int half = wav / 2;
+  const float w = 1.f / static_cast<float>(half * wav);
+  const float corner = static_cast<float>(wav - 1) / 2;
+  const int n = static_cast<int>(ori_points_.size());
+  float X[256], Y[256];
+  int bin[256];
+  int m = 0;
+  const int stride = integral.stride();
+  // Corner offsets of the left/right and top/bottom halves.
+  const int L[4] = {0, half, wav * stride, wav * stride + half};
+  const int R[4] = {half, wav, wav * stride + half, wav * stride + wav};
+  const int T[4] = {0, wav, half * stride, half * stride + wav};
+  const int Bt[4] = {half * stride, half * stride + wav, wav * stride, wav * stride + wav};
+  auto box = [](const int32_t* p, const int* c) { return p[c[0]] - p[c[1]] - p[c[2]] + p[c[3]]; };
+  for (int k = 0; k < n; ++k) {
+    const int x = cvRound(kp.pt.x + static_cast<float>(ori_points_[k].x) * s - corner);
+    const int y = cvRound(kp.pt.y + static_cast<float>(ori_points_[k].y) * s - corner);
+    if (y < 0 || y >= integral.rows() + 1 - wav || x < 0 || x >= integral.cols() + 1 - wav)
+      continue;
+    const int32_t* p = integral.at(y, x);
+    const float vx = static_cast<float>(box(p, R) - box(p, L)) * w;
+    const float vy = static_cast<float>(box(p, T) - box(p, Bt)) * w;
+    X[m] = vx * ori_weights_[k];
+    Y[m] = vy * ori_weights_[k];
+    bin[m] = cvRound(degrees(Y[m], X[m]));
+    ++m;
+  }
+  if (m == 0) return false;
+  float best_x = 0, best_y = 0, best_mod = 0;
+  for (int a = 0; a < 360; a += kOriStep) {
+    float sx = 0, sy = 0;
+    for (int k = 0; k < m; ++k) {
+      const int d = std::abs(bin[k] - a);
+      if (d < kOriWindow / 2 || d > 360 - kOriWindow / 2) {
+        sx += X[k];
+        sy += Y[k];
+      }
+    }
+    const float mod = sx * sx + sy * sy;
+    if (mod > best_mod) {
+      best_mod = mod;
+      best_x = sx;
+      best_y = sy;
+    }
+  }
+  kp.angle = degrees(-best_y, best_x);
+  return true;
+}
+
+void SurfDescriber::describe(const cv::Mat& gray, const cv::KeyPoint& kp, float* out) const {
+  const float s = kp.size * 1.2f / 9.0f;
+  const int win = static_cast<int>((kPatch + 1) * s);
+  cv::Mat window(win, win, CV_8U);
+  const float offset = -static_cast<float>(win - 1) / 2;
+  const int cols1 = gray.cols - 1, rows1 = gray.rows - 1;
+  if (!upright_) {
+    const float dir = kp.angle * static_cast<float>(CV_PI / 180);
+    const float sin_dir = -std::sin(dir), cos_dir = std::cos(dir);
+    const float start_x = kp.pt.x + offset * cos_dir + offset * sin_dir;
+    const float start_y = kp.pt.y - offset * sin_dir + offset * cos_dir;
+    const size_t step = gray.step;
+    for (int i = 0; i < win; ++i) {
+      uint8_t* W = window.ptr<uint8_t>(i);
+      const double row_x = start_x + static_cast<double>(i) * sin_dir;
+      const double row_y = start_y + static_cast<double>(i) * cos_dir;
+      for (int j = 0; j < win; ++j) {
+        const double px = row_x + static_cast<double>(j) * cos_dir;
+        const double py = row_y - static_cast<double>(j) * sin_dir;
+        const int ix = cvFloor(px), iy = cvFloor(py);
+        if (static_cast<unsigned>(ix) < static_cast<unsigned>(cols1) &&
+            static_cast<unsigned>(iy) < static_cast<unsigned>(rows1)) {
+          const float a = static_cast<float>(px - ix), b = static_cast<float>(py - iy);
+          const uint8_t* p = gray.ptr<uint8_t>(iy) + ix;
+          W[j] = static_cast<uint8_t>(cvRound(p[0] * (1.f - a) * (1.f - b) + p[1] * a * (1.f - b) +
+                                              p[step] * (1.f - a) * b + p[step + 1] * a * b));
+        } else {
+          const int x = std::min(std::max(cvRound(px), 0), cols1);
+          const int y = std::min(std::max(cvRound(py), 0), rows1);
+          W[j] = gray.at<uint8_t>(y, x);
+        }
+      }
+    }
+  } else {
+    // Angle 270: window rows run along +x, columns along -y.
+    const int start_x = cvRound(kp.pt.x + offset);
+    const int start_y = cvRound(kp.pt.y - offset);
+    for (int i = 0; i < win; ++i) {
+      uint8_t* W = window.ptr<uint8_t>(i);
+      const int x = std::min(std::max(start_x + i, 0), cols1);
+      for (int j = 0; j < win; ++j) {
+        const int y = std::min(std::max(start_y - j, 0), rows1);
+        W[j] = gray.at<uint8_t>(y, x);
+      }
+    }
+  }
+  cv::Mat patch;
+  cv::resize(window, patch, cv::Size(kPatch + 1, kPatch + 1), 0, 0, cv::INTER_AREA);
+  float DX[kPatch][kPatch], DY[kPatch][kPatch];
+  for (int i = 0; i < kPatch; ++i) {
+    const uint8_t* p0 = patch.ptr<uint8_t>(i);
+    const uint8_t* p1 = patch.ptr<uint8_t>(i + 1);
+    for (int j = 0; j < kPatch; ++j) {
+      const float dw = desc_weights_[i * kPatch + j];
+      DX[i][j] = static_cast<float>(p0[j + 1] - p0[j] + p1[j + 1] - p1[j]) * dw;
+      DY[i][j] = static_cast<float>(p1[j] - p0[j] + p1[j + 1] - p0[j + 1]) * dw;
+    }
+  }
+  const int dims = size();
+  for (int k = 0; k < dims; ++k) out[k] = 0;
+  float* v = out;
+  for (int bi = 0; bi < 4; ++bi)
+    for (int bj = 0; bj < 4; ++bj) {
+      for (int y = bi * 5; y < bi * 5 + 5; ++y)
+        for (int x = bj * 5; x < bj * 5 + 5; ++x) {
+          const float tx = DX[y][x], ty = DY[y][x];
+          if (extended_) {
+            if (ty >= 0) {
+              v[0] += tx;
+              v[1] += std::fabs(tx);
+            } else {
+              v[2] += tx;
+              v[3] += std::fabs(tx);
+            }
+            if (tx >= 0) {
+              v[4] += ty;
+              v[5] += std::fabs(ty);
+            } else {
+              v[6] += ty;
+              v[7] += std::fabs(ty);
+            }
+          } else {
+            v[0] += tx;
+            v[1] += ty;
+            v[2] += std::fabs(tx);
+            v[3] += std::fabs(ty);
+          }
+        }
+      v += extended_ ? 8 : 4;
+    }
+  double sq = 0;
+  for (int k = 0; k < dims; ++k) sq += static_cast<double>(out[k]) * out[k];
+  const float scale = static_cast<float>(1.0 / (std::sqrt(sq) + FLT_EPSILON));
+  for (int k = 0; k < dims; ++k) out[k] *= scale;
+}
+
+}  // namespace semloc::surf

@@ -1,0 +1,40 @@
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "semloc/features/surf/integral_image.h"
+
+namespace semloc::surf {
+
+// SURF orientation and descriptor (Bay et al. 2008, sec. 4), with the reference
+// implementation's sampling: scale s = 1.2 size / 9; orientation from Haar responses of side
+// 4s (rounded to an even number of pixels) at the integer points of a disc of radius 6
+// (times s), Gaussian weighted (sigma 2.5), summed in a 60-degree window slid in 5-degree steps;
+// descriptor from a window of side 20s around the keypoint, rotated to its orientation and
+// resampled (area average) to 21x21 pixels of size s, whose 2x2 differences give dx and dy at
+// 20x20 points (Gaussian weighted, sigma 3.3 samples), summed over 4x4 sub-regions of 5x5.
+class SurfDescriber {
+ public:
+  SurfDescriber(bool extended, bool upright);
+
+  int size() const { return extended_ ? 128 : 64; }
+  bool extended() const { return extended_; }
+  bool upright() const { return upright_; }
+
+  // Sets keypoint.angle (degrees, OpenCV convention; 270 when upright). Returns false when the
+  // keypoint is too close to the border or too large for an orientation to be sampled (the
+  // keypoint is then dropped, as in the reference).
+  bool orient(const IntegralImage& integral, cv::KeyPoint& keypoint) const;
+
+  // Writes size() floats (unit L2 norm) describing the keypoint at its angle.
+  void describe(const cv::Mat& gray, const cv::KeyPoint& keypoint, float* out) const;
+
+ private:
+  bool extended_, upright_;
+  std::vector<cv::Point> ori_points_;  // disc of radius 6
+  std::vector<float> ori_weights_;
+  float desc_weights_[20 * 20];
+};
+
+}  // namespace semloc::surf

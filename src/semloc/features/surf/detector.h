@@ -1,0 +1,34 @@
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "semloc/features/surf/hessian.h"
+
+namespace semloc::surf {
+
+// A 3x3x3 local maximum of the Hessian determinant on a middle layer, before interpolation.
+struct Extremum {
+  float response = 0;
+  int octave = 0, layer = 0;  // layer: 1..layers (a middle layer)
+  int i = 0, j = 0;           // grid cell
+};
+
+// All strict 3x3x3 maxima with det > threshold, whose centre pixel lies inside `mask` when one
+// is given (CV_8U, non-zero = allowed). Sorted by decreasing response (ties: octave, layer,
+// row, column), so the result is deterministic.
+std::vector<Extremum> findExtrema(const HessianPyramid& pyramid, float threshold,
+                                  const cv::Mat& mask = cv::Mat());
+
+// Interpolates an extremum in x, y and scale by fitting a 3D quadratic to its neighbourhood
+// (Brown and Lowe 2002, as Bay et al. sec. 3.3); fills a keypoint in OpenCV's convention:
+// pt = centre (pixel centres at integers), size = interpolated filter side, rounded, response =
+// det at the cell, octave, class_id = sign of the Hessian trace (Laplacian sign, 1 or -1).
+// Returns false (the extremum is dropped) when the offset exceeds one cell in any dimension.
+bool refineExtremum(const HessianPyramid& pyramid, const IntegralImage& integral, const Extremum& e,
+                    cv::KeyPoint* keypoint);
+
+// Sorts keypoints by decreasing response, ties broken by size, octave, y and x.
+void sortKeypoints(std::vector<cv::KeyPoint>& keypoints);
+
+}  // namespace semloc::surf

@@ -1,0 +1,183 @@
+#include "semloc/features/surf/hessian.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace semloc::surf {
+
+namespace {
+
+// Scales a coordinate of the 9x9 templates to a filter of side `size` (sizes are multiples of
+// 3, so k size / 9 is never halfway between two integers).
+int scaled(int k, int size) { return static_cast<int>(std::lround(k * size / 9.0)); }
+
+// Corner offsets of the box [x0, x1) x [y0, y1) in an integral image of the given stride.
+void boxCorners(int x0, int y0, int x1, int y1, int stride, int* out) {
+  out[0] = y0 * stride + x0;
+  out[1] = y0 * stride + x1;
+  out[2] = y1 * stride + x0;
+  out[3] = y1 * stride + x1;
+}
+
+inline int32_t boxAt(const int32_t* p, const int* c) {
+  return p[c[0]] - p[c[1]] - p[c[2]] + p[c[3]];
+}
+
+// det of one grid row segment: `count` cells, the first filter's top-left at p, `step` apart.
+template <int kStep>
+void detRow(const HessianFilter& f, const int32_t* p, int count, int step, float* det) {
+  const int s = kStep > 0 ? kStep : step;
+  const int* xx = f.xx;
+  const int* yy = f.yy;
+  const int* xy = f.xy;
+  const float wxx = f.w_xx, wyy = f.w_yy, wxy = f.w_xy;
+  for (int k = 0; k < count; ++k, p += s) {
+    const int32_t sxx = boxAt(p, xx) - 3 * boxAt(p, xx + 4);
+    const int32_t syy = boxAt(p, yy) - 3 * boxAt(p, yy + 4);
+    const int32_t sxy = boxAt(p, xy) - boxAt(p, xy + 4) - boxAt(p, xy + 8) + boxAt(p, xy + 12);
+    const float dxx = static_cast<float>(sxx) * wxx;
+    const float dyy = static_cast<float>(syy) * wyy;
+    const float dxy = static_cast<float>(sxy) * wxy;
+    det[k] = dxx * dyy - 0.81f * dxy * dxy;
+  }
+}
+
+}  // namespace
+
+HessianFilter::HessianFilter(int filter_size, int stride) : size(filter_size) {
+  const int third = size / 3;
+  const int a = scaled(2, size), b = scaled(7, size);
+  // Dxx: three lobes (+1, -2, +1) side by side along x; as outer box - 3 x middle lobe.
+  boxCorners(0, a, size, b, stride, xx);
+  boxCorners(third, a, 2 * third, b, stride, xx + 4);
+  w_xx = 1.f / static_cast<float>(third * (b - a));
+  // Dyy: the same along y.
+  boxCorners(a, 0, b, size, stride, yy);
+  boxCorners(a, third, b, 2 * third, stride, yy + 4);
+  w_yy = w_xx;
+  // Dxy: four boxes (+1 top-left, -1 top-right, -1 bottom-left, +1 bottom-right).
+  const int c1 = scaled(1, size), c4 = scaled(4, size), c5 = scaled(5, size), c8 = scaled(8, size);
+  boxCorners(c1, c1, c4, c4, stride, xy);
+  boxCorners(c5, c1, c8, c4, stride, xy + 4);
+  boxCorners(c1, c5, c4, c8, stride, xy + 8);
+  boxCorners(c5, c5, c8, c8, stride, xy + 12);
+  w_xy = 1.f / static_cast<float>((c4 - c1) * (c4 - c1));
+}
+
+void HessianFilter::responses(const int32_t* p, float* dxx, float* dyy, float* dxy) const {
+  *dxx = static_cast<float>(boxAt(p, xx) - 3 * boxAt(p, xx + 4)) * w_xx;
+  *dyy = static_cast<float>(boxAt(p, yy) - 3 * boxAt(p, yy + 4)) * w_yy;
+  *dxy =
+      static_cast<float>(boxAt(p, xy) - boxAt(p, xy + 4) - boxAt(p, xy + 8) + boxAt(p, xy + 12)) *
+      w_xy;
+}
+
+int extremumMargin(const HessianPyramid& pyramid, int octave, int layer) {
+  const HessianLayer& above = pyramid.layer(octave, layer + 1);
+  return (above.size / 2) / above.step + 1;
+}
+
+std::vector<RowRuns> maskRuns(const ScaleSpaceLayout& layout, const cv::Mat& mask) {
+  std::vector<RowRuns> out(layout.octaves);
+  for (int o = 0; o < layout.octaves; ++o) {
+    const int step = ScaleSpaceLayout::step(o);
+    const int rows = mask.rows / step, cols = mask.cols / step;
+    const int s0 = ScaleSpaceLayout::filterSize(o, 0);
+    const float offset = (s0 - 1) * 0.5f - static_cast<float>(step * ((s0 / 2) / step));
+    const int margin = (ScaleSpaceLayout::filterSize(o, 2) / 2) / step + 1;
+    // Candidate cells: centre pixel inside the mask.
+    std::vector<uint8_t> cand(static_cast<size_t>(rows) * cols, 0);
+    std::vector<int> px(cols);
+    for (int j = 0; j < cols; ++j)
+      px[j] = std::clamp(static_cast<int>(std::floor(step * j + offset + 0.5f)), 0, mask.cols - 1);
+    for (int i = margin; i < rows - margin; ++i) {
+      const int y =
+          std::clamp(static_cast<int>(std::floor(step * i + offset + 0.5f)), 0, mask.rows - 1);
+      const uint8_t* m = mask.ptr<uint8_t>(y);
+      uint8_t* c = cand.data() + static_cast<size_t>(i) * cols;
+      for (int j = margin; j < cols - margin; ++j) c[j] = m[px[j]] != 0;
+    }
+    // Needed cells: candidates dilated by one cell; as runs per row.
+    RowRuns runs(rows);
+    std::vector<uint8_t> need(cols);
+    for (int i = 0; i < rows; ++i) {
+      std::fill(need.begin(), need.end(), 0);
+      bool any = false;
+      for (int di = -1; di <= 1; ++di) {
+        const int r = i + di;
+        if (r < 0 || r >= rows) continue;
+        const uint8_t* c = cand.data() + static_cast<size_t>(r) * cols;
+        for (int j = 0; j < cols; ++j) {
+          if (!c[j]) continue;
+          any = true;
+          need[j] = 1;
+          if (j > 0) need[j - 1] = 1;
+          if (j + 1 < cols) need[j + 1] = 1;
+        }
+      }
+      if (!any) continue;
+      for (int j = 0; j < cols;) {
+        if (!need[j]) {
+          ++j;
+          continue;
+        }
+        int e = j;
+        while (e < cols && need[e]) ++e;
+        runs[i].emplace_back(j, e);
+        j = e;
+      }
+    }
+    out[o] = std::move(runs);
+  }
+  return out;
+}
+
+HessianPyramid computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layout,
+                              const std::vector<RowRuns>* runs) {
+  HessianPyramid pyr;
+  pyr.layout = layout;
+  pyr.layers.resize(static_cast<size_t>(layout.octaves) * layout.layersPerOctave());
+  pyr.offsets.resize(layout.octaves);
+  for (int o = 0; o < layout.octaves; ++o) {
+    const int step = ScaleSpaceLayout::step(o);
+    const int s0 = ScaleSpaceLayout::filterSize(o, 0);
+    pyr.offsets[o] = (s0 - 1) * 0.5f - static_cast<float>(step * ((s0 / 2) / step));
+    const RowRuns* octave_runs = runs && !(*runs)[o].empty() ? &(*runs)[o] : nullptr;
+    const bool masked = runs != nullptr;
+    for (int l = 0; l < layout.layersPerOctave(); ++l) {
+      HessianLayer& L = pyr.layers[static_cast<size_t>(o) * layout.layersPerOctave() + l];
+      L.size = ScaleSpaceLayout::filterSize(o, l);
+      L.step = step;
+      L.rows = integral.rows() / step;
+      L.cols = integral.cols() / step;
+      L.det.assign(static_cast<size_t>(L.rows) * L.cols, 0.f);
+      const int nr = L.validCount(integral.rows()), nc = L.validCount(integral.cols());
+      if (nr <= 0 || nc <= 0) continue;
+      L.computed = true;
+      if (masked && !octave_runs) continue;  // nothing of this octave is needed
+      const HessianFilter filter(L.size, integral.stride());
+      const int first = L.firstValid();
+      auto compute = [&](int i, int b, int e) {
+        b = std::max(b, first);
+        e = std::min(e, first + nc);
+        if (e <= b) return;
+        const int32_t* p = integral.at(step * (i - first), step * (b - first));
+        float* out = L.det.data() + static_cast<size_t>(i) * L.cols + b;
+        if (step == 1)
+          detRow<1>(filter, p, e - b, 1, out);
+        else
+          detRow<0>(filter, p, e - b, step, out);
+      };
+      for (int i = first; i < first + nr; ++i) {
+        if (octave_runs) {
+          for (const auto& [b, e] : (*octave_runs)[i]) compute(i, b, e);
+        } else {
+          compute(i, first, first + nc);
+        }
+      }
+    }
+  }
+  return pyr;
+}
+
+}  // namespace semloc::surf
