@@ -1,5 +1,6 @@
 #include "semloc/features/surf/descriptor.h"
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
@@ -39,7 +40,8 @@ float degrees(float y, float x) {
 
 }  // namespace
 
-SurfDescriber::SurfDescriber(bool extended, bool upright) : extended_(extended), upright_(upright) {
+SurfDescriber::SurfDescriber(bool extended, bool upright, PatchSampling sampling)
+    : extended_(extended), upright_(upright), sampling_(sampling) {
   const auto g = gaussian(2 * kOriRadius + 1, kOriSigma);
   for (int i = -kOriRadius; i <= kOriRadius; ++i)
     for (int j = -kOriRadius; j <= kOriRadius; ++j)
@@ -88,16 +90,32 @@ bool SurfDescriber::orient(const IntegralImage& integral, cv::KeyPoint& kp) cons
     ++m;
   }
   if (m == 0) return false;
+  // Sums per integer degree (0..360), then each 60-degree window (|bin - a| < 30, wrapping)
+  // from prefix sums.
+  float hx[362] = {}, hy[362] = {};
+  for (int k = 0; k < m; ++k) {
+    hx[bin[k] + 1] += X[k];
+    hy[bin[k] + 1] += Y[k];
+  }
+  for (int b = 1; b < 362; ++b) {
+    hx[b] += hx[b - 1];
+    hy[b] += hy[b - 1];
+  }
+  // Sum of bins [lo, hi] (clipped to 0..360).
+  auto range = [&](int lo, int hi, float* sx, float* sy) {
+    lo = std::max(lo, 0);
+    hi = std::min(hi, 360);
+    if (hi < lo) return;
+    *sx += hx[hi + 1] - hx[lo];
+    *sy += hy[hi + 1] - hy[lo];
+  };
+  constexpr int kHalf = kOriWindow / 2;
   float best_x = 0, best_y = 0, best_mod = 0;
   for (int a = 0; a < 360; a += kOriStep) {
     float sx = 0, sy = 0;
-    for (int k = 0; k < m; ++k) {
-      const int d = std::abs(bin[k] - a);
-      if (d < kOriWindow / 2 || d > 360 - kOriWindow / 2) {
-        sx += X[k];
-        sy += Y[k];
-      }
-    }
+    range(a - kHalf + 1, a + kHalf - 1, &sx, &sy);
+    range(a + 360 - kHalf + 1, 360, &sx, &sy);  // d > 330 above
+    range(0, a - 360 + kHalf - 1, &sx, &sy);    // d > 330 below
     const float mod = sx * sx + sy * sy;
     if (mod > best_mod) {
       best_mod = mod;
@@ -109,7 +127,7 @@ bool SurfDescriber::orient(const IntegralImage& integral, cv::KeyPoint& kp) cons
   return true;
 }
 
-void SurfDescriber::describe(const cv::Mat& gray, const cv::KeyPoint& kp, float* out) const {
+void SurfDescriber::windowPatch(const cv::Mat& gray, const cv::KeyPoint& kp, float* out) const {
   const float s = kp.size * 1.2f / 9.0f;
   const int win = static_cast<int>((kPatch + 1) * s);
   cv::Mat window(win, win, CV_8U);
@@ -157,14 +175,87 @@ void SurfDescriber::describe(const cv::Mat& gray, const cv::KeyPoint& kp, float*
   }
   cv::Mat patch;
   cv::resize(window, patch, cv::Size(kPatch + 1, kPatch + 1), 0, 0, cv::INTER_AREA);
+  for (int i = 0; i <= kPatch; ++i)
+    for (int j = 0; j <= kPatch; ++j) out[i * (kPatch + 1) + j] = patch.at<uint8_t>(i, j);
+}
+
+void SurfDescriber::integralPatch(const IntegralImage& integral, const cv::KeyPoint& kp,
+                                  float* out) const {
+  const float s = kp.size * 1.2f / 9.0f;
+  const int win = static_cast<int>((kPatch + 1) * s);
+  const double f = static_cast<double>(win) / (kPatch + 1);  // patch pixel side, in pixels
+  double ux, uy, vx, vy;  // image steps of one patch row and one patch column
+  if (upright_) {
+    ux = 1, uy = 0, vx = 0, vy = -1;
+  } else {
+    const double dir = kp.angle * (CV_PI / 180);
+    const double sin_dir = -std::sin(static_cast<float>(dir)),
+                 cos_dir = std::cos(static_cast<float>(dir));
+    ux = sin_dir, uy = cos_dir, vx = cos_dir, vy = -sin_dir;
+  }
+  ux *= f, uy *= f, vx *= f, vy *= f;
+  const int cols = integral.cols(), rows = integral.rows();
+  const int stride = integral.stride();
+  const int32_t* S = integral.data();
+  // Continuous summed area F(x, y) (x, y in the table's coordinates: pixel p covers [p, p+1)):
+  // bilinear interpolation of the table is exact for a piecewise-constant image.
+  auto F = [&](double x, double y) {
+    int ix = static_cast<int>(x), iy = static_cast<int>(y);
+    if (ix >= cols) ix = cols - 1;
+    if (iy >= rows) iy = rows - 1;
+    const double a = x - ix, b = y - iy;
+    const int32_t* p = S + static_cast<ptrdiff_t>(iy) * stride + ix;
+    const double top = p[0] + a * (p[1] - p[0]);
+    const double bot = p[stride] + a * (p[stride + 1] - p[stride]);
+    return top + b * (bot - top);
+  };
+  const double half = 0.5 * f;
+  // Pixel centres are at integers; table coordinate = image coordinate + 0.5.
+  double cx = kp.pt.x + 0.5, cy = kp.pt.y + 0.5;
+  if (upright_) {
+    // As the reference: the upright window starts at a whole pixel.
+    const float offset = -static_cast<float>(win - 1) / 2;
+    cx = cvRound(kp.pt.x + offset) - offset + 0.5;
+    cy = cvRound(kp.pt.y - offset) + offset + 0.5;
+  }
+  for (int r = 0; r <= kPatch; ++r) {
+    const double ri = r - kPatch / 2;
+    for (int c = 0; c <= kPatch; ++c) {
+      const double ci = c - kPatch / 2;
+      const double px = cx + ri * ux + ci * vx, py = cy + ri * uy + ci * vy;
+      const double x0 = std::clamp(px - half, 0.0, static_cast<double>(cols));
+      const double x1 = std::clamp(px + half, 0.0, static_cast<double>(cols));
+      const double y0 = std::clamp(py - half, 0.0, static_cast<double>(rows));
+      const double y1 = std::clamp(py + half, 0.0, static_cast<double>(rows));
+      const double area = (x1 - x0) * (y1 - y0);
+      double v;
+      if (area > 1e-6) {
+        v = (F(x1, y1) - F(x0, y1) - F(x1, y0) + F(x0, y0)) / area;
+      } else {
+        const int x = std::clamp(static_cast<int>(std::floor(px)), 0, cols - 1);
+        const int y = std::clamp(static_cast<int>(std::floor(py)), 0, rows - 1);
+        v = integral.box(x, y, x + 1, y + 1);
+      }
+      out[r * (kPatch + 1) + c] = static_cast<float>(std::nearbyint(v));
+    }
+  }
+}
+
+void SurfDescriber::describe(const cv::Mat& gray, const IntegralImage& integral,
+                             const cv::KeyPoint& kp, float* out) const {
+  float P[(kPatch + 1) * (kPatch + 1)];
+  if (sampling_ == PatchSampling::kWindow)
+    windowPatch(gray, kp, P);
+  else
+    integralPatch(integral, kp, P);
   float DX[kPatch][kPatch], DY[kPatch][kPatch];
   for (int i = 0; i < kPatch; ++i) {
-    const uint8_t* p0 = patch.ptr<uint8_t>(i);
-    const uint8_t* p1 = patch.ptr<uint8_t>(i + 1);
+    const float* p0 = P + i * (kPatch + 1);
+    const float* p1 = p0 + (kPatch + 1);
     for (int j = 0; j < kPatch; ++j) {
       const float dw = desc_weights_[i * kPatch + j];
-      DX[i][j] = static_cast<float>(p0[j + 1] - p0[j] + p1[j + 1] - p1[j]) * dw;
-      DY[i][j] = static_cast<float>(p1[j] - p0[j] + p1[j + 1] - p0[j + 1]) * dw;
+      DX[i][j] = (p0[j + 1] - p0[j] + p1[j + 1] - p1[j]) * dw;
+      DY[i][j] = (p1[j] - p0[j] + p1[j + 1] - p0[j + 1]) * dw;
     }
   }
   const int dims = size();

@@ -14,9 +14,19 @@ namespace semloc::surf {
 // descriptor from a window of side 20s around the keypoint, rotated to its orientation and
 // resampled (area average) to 21x21 pixels of size s, whose 2x2 differences give dx and dy at
 // 20x20 points (Gaussian weighted, sigma 3.3 samples), summed over 4x4 sub-regions of 5x5.
+//
+// Two ways to build the 21x21 patch:
+// - kWindow: as the reference, bilinear resampling of every pixel of the rotated 20s window,
+//   then an area resize (cost grows with the square of the scale);
+// - kIntegral (default): each patch pixel is the area average of an s x s box centred on the
+//   rotated patch point, read from the integral image with sub-pixel (bilinear) corners: a
+//   constant cost per keypoint. Exact area averages when upright; the rotated boxes are
+//   approximated by axis-aligned ones of the same area otherwise.
+enum class PatchSampling { kIntegral, kWindow };
+
 class SurfDescriber {
  public:
-  SurfDescriber(bool extended, bool upright);
+  SurfDescriber(bool extended, bool upright, PatchSampling sampling = PatchSampling::kIntegral);
 
   int size() const { return extended_ ? 128 : 64; }
   bool extended() const { return extended_; }
@@ -28,10 +38,16 @@ class SurfDescriber {
   bool orient(const IntegralImage& integral, cv::KeyPoint& keypoint) const;
 
   // Writes size() floats (unit L2 norm) describing the keypoint at its angle.
-  void describe(const cv::Mat& gray, const cv::KeyPoint& keypoint, float* out) const;
+  void describe(const cv::Mat& gray, const IntegralImage& integral, const cv::KeyPoint& keypoint,
+                float* out) const;
 
  private:
+  // The 21x21 patch (row-major) of the keypoint.
+  void windowPatch(const cv::Mat& gray, const cv::KeyPoint& kp, float* patch) const;
+  void integralPatch(const IntegralImage& integral, const cv::KeyPoint& kp, float* patch) const;
+
   bool extended_, upright_;
+  PatchSampling sampling_;
   std::vector<cv::Point> ori_points_;  // disc of radius 6
   std::vector<float> ori_weights_;
   float desc_weights_[20 * 20];

@@ -14,11 +14,10 @@ inline bool above3(float v, const float* r) { return v > r[-1] && v > r[0] && v 
 }  // namespace
 
 std::vector<Extremum> findExtrema(const HessianPyramid& pyramid, float threshold,
-                                  const cv::Mat& mask) {
+                                  const cv::Mat& mask, const std::vector<RowRuns>* runs) {
   std::vector<Extremum> out;
   const ScaleSpaceLayout& lay = pyramid.layout;
   for (int o = 0; o < lay.octaves; ++o) {
-    const int step = ScaleSpaceLayout::step(o);
     for (int l = 1; l <= lay.layers; ++l) {
       const HessianLayer& below = pyramid.layer(o, l - 1);
       const HessianLayer& mid = pyramid.layer(o, l);
@@ -41,23 +40,29 @@ std::vector<Extremum> findExtrema(const HessianPyramid& pyramid, float threshold
                                    mask.rows - 1);
           mrow = mask.ptr<uint8_t>(y);
         }
-        for (int j = margin; j < mid.cols - margin; ++j) {
+        auto visit = [&](int j) {
           const float v = m1[j];
-          if (!(v > threshold)) continue;
-          if (!(v > m1[j - 1] && v > m1[j + 1] && above3(v, m0 + j) && above3(v, m2 + j))) continue;
-          if (!(above3(v, b0 + j) && above3(v, b1 + j) && above3(v, b2 + j) && above3(v, a0 + j) &&
-                above3(v, a1 + j) && above3(v, a2 + j)))
-            continue;
+          if (!(v > threshold)) return;
           if (mrow) {
+            // Outside the mask the neighbours may not have been computed: test it first.
             const int x = std::clamp(static_cast<int>(std::floor(pyramid.centre(o, j) + 0.5f)), 0,
                                      mask.cols - 1);
-            if (!mrow[x]) continue;
+            if (!mrow[x]) return;
           }
+          if (!(v > m1[j - 1] && v > m1[j + 1] && above3(v, m0 + j) && above3(v, m2 + j))) return;
+          if (!(above3(v, b0 + j) && above3(v, b1 + j) && above3(v, b2 + j) && above3(v, a0 + j) &&
+                above3(v, a1 + j) && above3(v, a2 + j)))
+            return;
           out.push_back({v, o, l, i, j});
+        };
+        if (runs && mrow) {
+          for (const auto& [b, e] : (*runs)[o][i])
+            for (int j = std::max(b, margin); j < std::min(e, mid.cols - margin); ++j) visit(j);
+        } else if (!runs) {
+          for (int j = margin; j < mid.cols - margin; ++j) visit(j);
         }
       }
     }
-    (void)step;
   }
   std::sort(out.begin(), out.end(), [](const Extremum& a, const Extremum& b) {
     if (a.response != b.response) return a.response > b.response;

@@ -17,8 +17,10 @@ struct Extremum {
 // All strict 3x3x3 maxima with det > threshold, whose centre pixel lies inside `mask` when one
 // is given (CV_8U, non-zero = allowed). Sorted by decreasing response (ties: octave, layer,
 // row, column), so the result is deterministic.
+// With a mask, `runs` must be the maskRuns() the pyramid was computed with.
 std::vector<Extremum> findExtrema(const HessianPyramid& pyramid, float threshold,
-                                  const cv::Mat& mask = cv::Mat());
+                                  const cv::Mat& mask = cv::Mat(),
+                                  const std::vector<RowRuns>* runs = nullptr);
 
 // Interpolates an extremum in x, y and scale by fitting a 3D quadratic to its neighbourhood
 // (Brown and Lowe 2002, as Bay et al. sec. 3.3); fills a keypoint in OpenCV's convention:

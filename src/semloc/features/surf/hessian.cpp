@@ -132,9 +132,9 @@ std::vector<RowRuns> maskRuns(const ScaleSpaceLayout& layout, const cv::Mat& mas
   return out;
 }
 
-HessianPyramid computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layout,
-                              const std::vector<RowRuns>* runs) {
-  HessianPyramid pyr;
+void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layout,
+                    const std::vector<RowRuns>* runs, HessianPyramid* out) {
+  HessianPyramid& pyr = *out;
   pyr.layout = layout;
   pyr.layers.resize(static_cast<size_t>(layout.octaves) * layout.layersPerOctave());
   pyr.offsets.resize(layout.octaves);
@@ -150,23 +150,35 @@ HessianPyramid computeHessian(const IntegralImage& integral, const ScaleSpaceLay
       L.step = step;
       L.rows = integral.rows() / step;
       L.cols = integral.cols() / step;
-      L.det.assign(static_cast<size_t>(L.rows) * L.cols, 0.f);
+      L.det.resize(static_cast<size_t>(L.rows) * L.cols);  // reused storage
       const int nr = L.validCount(integral.rows()), nc = L.validCount(integral.cols());
-      if (nr <= 0 || nc <= 0) continue;
-      L.computed = true;
+      L.computed = nr > 0 && nc > 0;
+      if (!L.computed) continue;
+      const int first = L.firstValid();
+      if (!masked) {
+        // Zero the cells where the filter does not fit (the rest is computed below).
+        for (int i = 0; i < L.rows; ++i) {
+          float* r = L.det.data() + static_cast<size_t>(i) * L.cols;
+          if (i < first || i >= first + nr) {
+            std::fill(r, r + L.cols, 0.f);
+          } else {
+            std::fill(r, r + std::min(first, L.cols), 0.f);
+            if (first + nc < L.cols) std::fill(r + first + nc, r + L.cols, 0.f);
+          }
+        }
+      }
       if (masked && !octave_runs) continue;  // nothing of this octave is needed
       const HessianFilter filter(L.size, integral.stride());
-      const int first = L.firstValid();
       auto compute = [&](int i, int b, int e) {
         b = std::max(b, first);
         e = std::min(e, first + nc);
         if (e <= b) return;
         const int32_t* p = integral.at(step * (i - first), step * (b - first));
-        float* out = L.det.data() + static_cast<size_t>(i) * L.cols + b;
+        float* dst = L.det.data() + static_cast<size_t>(i) * L.cols + b;
         if (step == 1)
-          detRow<1>(filter, p, e - b, 1, out);
+          detRow<1>(filter, p, e - b, 1, dst);
         else
-          detRow<0>(filter, p, e - b, step, out);
+          detRow<0>(filter, p, e - b, step, dst);
       };
       for (int i = first; i < first + nr; ++i) {
         if (octave_runs) {
@@ -177,7 +189,6 @@ HessianPyramid computeHessian(const IntegralImage& integral, const ScaleSpaceLay
       }
     }
   }
-  return pyr;
 }
 
 }  // namespace semloc::surf

@@ -78,8 +78,11 @@ int extremumMargin(const HessianPyramid& pyramid, int octave, int layer);
 // without the mask: the candidate cells and their 3x3 neighbours.
 std::vector<RowRuns> maskRuns(const ScaleSpaceLayout& layout, const cv::Mat& mask);
 
-// Computes the pyramid. runs: per octave (empty = every valid cell).
-HessianPyramid computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layout,
-                              const std::vector<RowRuns>* runs = nullptr);
+// Computes the pyramid into *out, reusing its storage. runs: the cells to compute per octave
+// (from maskRuns; null = every valid cell). With runs, cells outside them keep stale values: only
+// findExtrema with the same runs may read the pyramid then (it reads only computed cells for any
+// extremum it can return).
+void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layout,
+                    const std::vector<RowRuns>* runs, HessianPyramid* out);
 
 }  // namespace semloc::surf

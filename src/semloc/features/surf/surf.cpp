@@ -57,28 +57,40 @@ bool insideMask(const cv::Mat& mask, const cv::Point2f& p) {
   return mask.at<uint8_t>(y, x) != 0;
 }
 
+// Per-thread storage of the Hessian responses, reused from call to call.
+HessianPyramid& pyramidStorage() {
+  static thread_local HessianPyramid storage;
+  return storage;
+}
+
 // One frame's responses and extrema, and the lazily evaluated fate of each extremum
 // (interpolation, mask, orientation).
 class Frame {
  public:
   Frame(const cv::Mat& gray, const cv::Mat& mask, const SurfOptions& o, float lowest)
-      : mask_(mask), integral_(gray), describer_(o.extended, o.upright) {
+      : mask_(mask), integral_(gray), describer_(o.extended, o.upright, o.sampling) {
     ScaleSpaceLayout layout;
     layout.octaves = o.octaves;
     layout.layers = o.layers;
+    // The responses' storage is reused from call to call on each thread (no page faults).
+    pyramid_ = std::move(pyramidStorage());
     if (mask.empty()) {
-      pyramid_ = computeHessian(integral_, layout);
+      computeHessian(integral_, layout, nullptr, &pyramid_);
+      extrema_ = findExtrema(pyramid_, lowest);
     } else {
       const auto runs = maskRuns(layout, mask);
-      pyramid_ = computeHessian(integral_, layout, &runs);
+      computeHessian(integral_, layout, &runs, &pyramid_);
+      extrema_ = findExtrema(pyramid_, lowest, mask, &runs);
     }
-    extrema_ = findExtrema(pyramid_, lowest, mask);
     responses_.reserve(extrema_.size());
     for (const auto& e : extrema_) responses_.push_back(e.response);
     state_.assign(extrema_.size(), 0);
     keypoints_.resize(extrema_.size());
   }
 
+  ~Frame() { pyramidStorage() = std::move(pyramid_); }
+  Frame(const Frame&) = delete;
+  Frame& operator=(const Frame&) = delete;
   size_t size() const { return extrema_.size(); }
   const std::vector<float>& responses() const { return responses_; }
   const IntegralImage& integral() const { return integral_; }
@@ -114,11 +126,11 @@ class Frame {
   std::vector<cv::KeyPoint> keypoints_;
 };
 
-void describeAll(const cv::Mat& gray, const SurfDescriber& d, const SurfOptions& o,
-                 const std::vector<cv::KeyPoint>& kps, cv::Mat* descriptors) {
+void describeAll(const cv::Mat& gray, const IntegralImage& integral, const SurfDescriber& d,
+                 const SurfOptions& o, const std::vector<cv::KeyPoint>& kps, cv::Mat* descriptors) {
   descriptors->create(static_cast<int>(kps.size()), d.size(), CV_32F);
   forEach(kps.size(), o.threads, [&](size_t k) {
-    d.describe(gray, kps[k], descriptors->ptr<float>(static_cast<int>(k)));
+    d.describe(gray, integral, kps[k], descriptors->ptr<float>(static_cast<int>(k)));
   });
 }
 
@@ -149,12 +161,12 @@ void SurfFeature2D::run(const cv::Mat& gray, const cv::Mat& mask,
   SurfStats st;
   if (use_provided) {
     const IntegralImage integral(gray);
-    const SurfDescriber d(options_.extended, options_.upright);
+    const SurfDescriber d(options_.extended, options_.upright, options_.sampling);
     std::vector<cv::KeyPoint> kept;
     for (cv::KeyPoint kp : keypoints)
       if (kp.size > 0 && d.orient(integral, kp)) kept.push_back(kp);
     keypoints = std::move(kept);
-    if (descriptors) describeAll(gray, d, options_, keypoints, descriptors);
+    if (descriptors) describeAll(gray, integral, d, options_, keypoints, descriptors);
     if (stats) *stats = st;
     return;
   }
@@ -190,7 +202,8 @@ void SurfFeature2D::run(const cv::Mat& gray, const cv::Mat& mask,
     else
       st.threshold = frame.responses()[kept.back()];
   }
-  if (descriptors) describeAll(gray, frame.describer(), options_, keypoints, descriptors);
+  if (descriptors)
+    describeAll(gray, frame.integral(), frame.describer(), options_, keypoints, descriptors);
   if (stats) *stats = st;
 }
 
@@ -206,7 +219,8 @@ void SurfFeature2D::runSequential(const cv::Mat& gray, const cv::Mat& mask,
   const auto kept = frame.above(used);
   keypoints.clear();
   for (size_t k : kept) keypoints.push_back(frame.keypoint(k));
-  if (descriptors) describeAll(gray, frame.describer(), options_, keypoints, descriptors);
+  if (descriptors)
+    describeAll(gray, frame.integral(), frame.describer(), options_, keypoints, descriptors);
   stats->threshold = used;
   stats->thresholds = sequential_->thresholds();
   stats->candidates = frame.size();

@@ -5,6 +5,7 @@
 #include <opencv2/features2d.hpp>
 #include <vector>
 
+#include "semloc/features/surf/descriptor.h"
 #include "semloc/features/surf/dynamic_threshold.h"
 
 namespace semloc::surf {
@@ -24,6 +25,7 @@ struct SurfOptions {
   bool upright = false;   // no orientation (angle 270, as the reference)
   ThresholdMode mode = ThresholdMode::kFixed;
   DynamicThresholdOptions dynamic;
+  PatchSampling sampling = PatchSampling::kIntegral;  // descriptor patch (see descriptor.h)
   int max_keypoints = 0;  // > 0: keep the N strongest (after the threshold)
   int threads = 1;        // > 1: TBB worker threads (only where semloc is built with TBB)
 

@@ -1,0 +1,90 @@
+// SURF benchmark: single-thread detect + describe time on the real ISS images (780x620), median
+// of N runs, against OpenCV's SIFT on the same images. Usage: bench_surf [RUNS] [SHARED_DIR]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+#include <vector>
+
+#include "semloc/features/surf/surf.h"
+
+namespace {
+
+struct Timing {
+  double ms = 0;
+  size_t keypoints = 0;
+};
+
+Timing medianTime(int runs, const std::function<size_t()>& f) {
+  std::vector<double> t;
+  size_t n = 0;
+  for (int r = 0; r < runs; ++r) {
+    const auto a = std::chrono::steady_clock::now();
+    n = f();
+    const auto b = std::chrono::steady_clock::now();
+    t.push_back(std::chrono::duration<double, std::milli>(b - a).count());
+  }
+  std::sort(t.begin(), t.end());
+  return {t[t.size() / 2], n};
+}
+
+size_t runSurf(const semloc::surf::SurfOptions& o, const cv::Mat& gray, const cv::Mat& mask) {
+  auto surf = semloc::surf::SurfFeature2D::create(o);
+  std::vector<cv::KeyPoint> kps;
+  cv::Mat desc;
+  surf->detectAndCompute(gray, mask, kps, desc);
+  return kps.size();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int runs = argc > 1 ? std::atoi(argv[1]) : 15;
+  const std::filesystem::path shared = argc > 2 ? argv[2] : SEMLOC_SHARED_DIR;
+  cv::setNumThreads(1);
+  const std::vector<std::string> images = {"m0000182.jpg", "m0000210.jpg", "m0004025.jpg"};
+  std::printf("Single thread, median of %d runs, ms (keypoints)\n\n", runs);
+  std::printf(
+      "| image | SURF h400 | SURF h400 upright | SURF dynamic 1000..5000 | "
+      "SURF h400, 30%% mask | OpenCV SIFT | SURF / SIFT |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  for (const auto& name : images) {
+    const cv::Mat gray =
+        cv::imread((shared / "data" / "iss-real" / name).string(), cv::IMREAD_GRAYSCALE);
+    if (gray.empty()) {
+      std::fprintf(stderr, "cannot read %s\n", name.c_str());
+      return 1;
+    }
+    // A centred rectangle of 30% of the image.
+    cv::Mat mask = cv::Mat::zeros(gray.size(), CV_8U);
+    const int w = static_cast<int>(gray.cols * 0.6), h = static_cast<int>(gray.rows * 0.5);
+    mask(cv::Rect((gray.cols - w) / 2, (gray.rows - h) / 2, w, h)).setTo(255);
+
+    semloc::surf::SurfOptions fixed;
+    semloc::surf::SurfOptions upright;
+    upright.upright = true;
+    semloc::surf::SurfOptions dynamic;
+    dynamic.mode = semloc::surf::ThresholdMode::kOnePass;
+    const Timing a = medianTime(runs, [&] { return runSurf(fixed, gray, cv::Mat()); });
+    const Timing u = medianTime(runs, [&] { return runSurf(upright, gray, cv::Mat()); });
+    const Timing d = medianTime(runs, [&] { return runSurf(dynamic, gray, cv::Mat()); });
+    const Timing m = medianTime(runs, [&] { return runSurf(fixed, gray, mask); });
+    const Timing s = medianTime(runs, [&] {
+      auto sift = cv::SIFT::create();
+      std::vector<cv::KeyPoint> kps;
+      cv::Mat desc;
+      sift->detectAndCompute(gray, cv::noArray(), kps, desc);
+      return kps.size();
+    });
+    std::printf("| %s | %.1f (%zu) | %.1f (%zu) | %.1f (%zu) | %.1f (%zu) | %.1f (%zu) | %.2f |\n",
+                name.c_str(), a.ms, a.keypoints, u.ms, u.keypoints, d.ms, d.keypoints, m.ms,
+                m.keypoints, s.ms, s.keypoints, a.ms / s.ms);
+  }
+  return 0;
+}
