@@ -9,6 +9,7 @@ namespace semloc::cli {
 // throws semloc::InputError / OptionError on bad input (main maps them to exit code 2).
 void registerVersion(CLI::App& app);
 void registerRelpose(CLI::App& app);
+void registerFeatures(CLI::App& app);
 
 // A progress reporter that draws "label done/total" on a terminal (stderr) and is silent
 // when stderr is not a terminal.

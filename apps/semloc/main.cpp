@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   app.set_help_all_flag("--help-all", "Show help for all subcommands");
   semloc::cli::registerVersion(app);
   semloc::cli::registerRelpose(app);
+  semloc::cli::registerFeatures(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,114 @@
+// semloc features: detect and describe the features of one image, time it, write them as CSV.
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <memory>
+
+#include "commands.h"
+#include "semloc/features/extractor.h"
+#include "semloc/features/surf/surf_extractor.h"
+#include "semloc/io/features_csv.h"
+#include "semloc/io/image.h"
+#include "semloc/util/atomic_file.h"
+#include "semloc/util/error.h"
+
+namespace semloc::cli {
+
+namespace {
+
+struct FeaturesArgs {
+  std::string image, features = "surf", dynamic, dynamic_method = "onepass", mask, out;
+  double threshold = -1;
+  bool upright = false, extended = false;
+  int repeat = 1;
+};
+
+void parseDynamic(const std::string& text, ExtractorOptions* o) {
+  const auto colon = text.find(':');
+  require(colon != std::string::npos, "--dynamic expects MIN:MAX, got '" + text + "'");
+  try {
+    o->dynamic_min = std::stoi(text.substr(0, colon));
+    o->dynamic_max = std::stoi(text.substr(colon + 1));
+  } catch (const std::exception&) {
+    throw OptionError("--dynamic expects MIN:MAX with integers, got '" + text + "'");
+  }
+  require(o->dynamic_min > 0 && o->dynamic_max >= o->dynamic_min,
+          "--dynamic needs 0 < MIN <= MAX, got '" + text + "'");
+}
+
+void runFeatures(const FeaturesArgs& a) {
+  require(a.repeat >= 1, "--repeat must be >= 1");
+  ExtractorOptions o;
+  o.name = a.features;
+  o.threshold = a.threshold;
+  o.upright = a.upright;
+  o.extended = a.extended;
+  if (!a.dynamic.empty()) parseDynamic(a.dynamic, &o);
+  o.Check();
+  const bool sequential = a.dynamic_method == "sequential";
+  require(!sequential || (o.name == "surf" && !a.dynamic.empty()),
+          "--dynamic-method sequential needs --features surf and --dynamic MIN:MAX");
+  const cv::Mat gray = loadGray(a.image);
+  cv::Mat mask;
+  if (!a.mask.empty()) {
+    mask = loadGray(a.mask);
+    if (mask.size() != gray.size())
+      throw InputError(a.mask + ": mask size differs from the image's");
+  }
+  std::vector<double> ms;
+  Features f;
+  for (int r = 0; r < a.repeat; ++r) {
+    // A fresh extractor per run: the sequential method would otherwise carry its threshold.
+    std::unique_ptr<FeatureExtractor> ex;
+    if (sequential) {
+      auto so = SurfExtractor::surfOptions(o);
+      so.mode = surf::ThresholdMode::kSequential;
+      ex = std::make_unique<SurfExtractor>(o, so);
+    } else {
+      ex = createExtractor(o);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    f = ex->extract(gray, mask);
+    const auto t1 = std::chrono::steady_clock::now();
+    ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+  }
+  std::sort(ms.begin(), ms.end());
+  const double median =
+      ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
+  std::cout << "keypoints " << f.size() << "\n";
+  std::cout << "time_ms " << median << " (median of " << a.repeat << ")\n";
+  if (!a.out.empty()) {
+    writeFileAtomic(a.out, featuresToCsv(f));
+    std::cout << "wrote " << a.out << "\n";
+  }
+}
+
+}  // namespace
+
+void registerFeatures(CLI::App& app) {
+  auto args = std::make_shared<FeaturesArgs>();
+  auto* cmd = app.add_subcommand(
+      "features", "Detect and describe the features of one image; print count and time");
+  cmd->add_option("IMAGE", args->image, "Image (read as 8-bit grayscale)")->required();
+  cmd->add_option("--features", args->features, "Feature extractor: surf | sift | orb | akaze")
+      ->capture_default_str();
+  cmd->add_option("--threshold", args->threshold,
+                  "Detector threshold (surf: Hessian, default 400); < 0 = the default");
+  cmd->add_option("--dynamic", args->dynamic,
+                  "Dynamic threshold keeping the count in MIN:MAX (surf), e.g. 1000:5000");
+  cmd->add_option("--dynamic-method", args->dynamic_method,
+                  "surf dynamic threshold: onepass (stateless) | sequential (Astrobee's)")
+      ->check(CLI::IsMember({"onepass", "sequential"}))
+      ->capture_default_str();
+  cmd->add_option("--mask", args->mask, "Mask image (non-zero = detect there)");
+  cmd->add_flag("--upright", args->upright, "No orientation");
+  cmd->add_flag("--extended", args->extended, "128-D descriptors (surf)");
+  cmd->add_option("--repeat", args->repeat, "Runs to time (the median is printed)")
+      ->capture_default_str();
+  cmd->add_option(
+      "--out", args->out,
+      "CSV of keypoints and descriptors (x,y,size,angle,response,octave,laplacian,d..)");
+  cmd->callback([args] { runFeatures(*args); });
+}
+
+}  // namespace semloc::cli
