@@ -30,6 +30,24 @@ std::vector<float> gaussian(int n, float sigma) {
   return out;
 }
 
+// atan2(y, x) in degrees in [0, 360), by a polynomial (max error about 0.0006 degrees).
+inline float fastDegrees(float y, float x) {
+  const float ax = std::fabs(x), ay = std::fabs(y);
+  const float mx = std::max(ax, ay), mn = std::min(ax, ay);
+  if (mx == 0) return 0.f;
+  const float z = mn / mx, z2 = z * z;
+  float a =
+      z * (0.99997726f +
+           z2 * (-0.33262347f +
+                 z2 * (0.19354346f + z2 * (-0.11643287f + z2 * (0.05265332f - z2 * 0.01172120f)))));
+  if (ay > ax) a = 1.57079633f - a;
+  if (x < 0) a = 3.14159265f - a;
+  if (y < 0) a = 6.28318531f - a;
+  float d = a * 57.2957795f;
+  if (d >= 360.f) d -= 360.f;
+  return d;
+}
+
 float degrees(float y, float x) {
   if (x == 0 && y == 0) return 0.f;
   float a = static_cast<float>(std::atan2(y, x) * (180.0 / CV_PI));
@@ -86,7 +104,7 @@ bool SurfDescriber::orient(const IntegralImage& integral, cv::KeyPoint& kp) cons
     const float vy = static_cast<float>(box(p, T) - box(p, Bt)) * w;
     X[m] = vx * ori_weights_[k];
     Y[m] = vy * ori_weights_[k];
-    bin[m] = cvRound(degrees(Y[m], X[m]));
+    bin[m] = cvRound(fastDegrees(Y[m], X[m]));
     ++m;
   }
   if (m == 0) return false;
@@ -181,62 +199,80 @@ void SurfDescriber::windowPatch(const cv::Mat& gray, const cv::KeyPoint& kp, flo
 
 void SurfDescriber::integralPatch(const IntegralImage& integral, const cv::KeyPoint& kp,
                                   float* out) const {
+  constexpr int kN = kPatch + 1;  // 21 patch pixels a side
   const float s = kp.size * 1.2f / 9.0f;
-  const int win = static_cast<int>((kPatch + 1) * s);
-  const double f = static_cast<double>(win) / (kPatch + 1);  // patch pixel side, in pixels
-  double ux, uy, vx, vy;  // image steps of one patch row and one patch column
-  if (upright_) {
-    ux = 1, uy = 0, vx = 0, vy = -1;
-  } else {
-    const double dir = kp.angle * (CV_PI / 180);
-    const double sin_dir = -std::sin(static_cast<float>(dir)),
-                 cos_dir = std::cos(static_cast<float>(dir));
-    ux = sin_dir, uy = cos_dir, vx = cos_dir, vy = -sin_dir;
-  }
-  ux *= f, uy *= f, vx *= f, vy *= f;
+  const int win = static_cast<int>(kN * s);
+  const double f = static_cast<double>(win) / kN;  // patch pixel side, in image pixels
   const int cols = integral.cols(), rows = integral.rows();
+  const double fcols = cols, frows = rows;
   const int stride = integral.stride();
   const int32_t* S = integral.data();
-  // Continuous summed area F(x, y) (x, y in the table's coordinates: pixel p covers [p, p+1)):
-  // bilinear interpolation of the table is exact for a piecewise-constant image.
+  // Table coordinates (pixel p covers [p, p + 1)) = image coordinates + 0.5.
+  double cx = kp.pt.x + 0.5, cy = kp.pt.y + 0.5;
+  // F(x, y): the continuous summed area, bilinear in the table (exact for a piecewise-constant
+  // image), relative to the table value `ref` (it cancels out of every box sum), in double
+  // precision so that identical patches give identical values wherever they are.
+  int32_t ref = 0;
   auto F = [&](double x, double y) {
     int ix = static_cast<int>(x), iy = static_cast<int>(y);
-    if (ix >= cols) ix = cols - 1;
-    if (iy >= rows) iy = rows - 1;
+    ix = std::min(ix, cols - 1);
+    iy = std::min(iy, rows - 1);
     const double a = x - ix, b = y - iy;
     const int32_t* p = S + static_cast<ptrdiff_t>(iy) * stride + ix;
-    const double top = p[0] + a * (p[1] - p[0]);
-    const double bot = p[stride] + a * (p[stride + 1] - p[stride]);
+    const double top = static_cast<double>(p[0] - ref) + a * static_cast<double>(p[1] - p[0]);
+    const double bot =
+        static_cast<double>(p[stride] - ref) + a * static_cast<double>(p[stride + 1] - p[stride]);
     return top + b * (bot - top);
   };
-  const double half = 0.5 * f;
-  // Pixel centres are at integers; table coordinate = image coordinate + 0.5.
-  double cx = kp.pt.x + 0.5, cy = kp.pt.y + 0.5;
+  auto nearest = [&](double px, double py) {
+    const int x = std::clamp(static_cast<int>(std::floor(px)), 0, cols - 1);
+    const int y = std::clamp(static_cast<int>(std::floor(py)), 0, rows - 1);
+    return static_cast<double>(integral.box(x, y, x + 1, y + 1));
+  };
   if (upright_) {
-    // As the reference: the upright window starts at a whole pixel.
+    // Angle 270: patch rows run along +x, columns along -y; the boxes tile the patch, so the
+    // 22 x 22 box corners are shared. As the reference, the window starts at a whole pixel.
     const float offset = -static_cast<float>(win - 1) / 2;
     cx = cvRound(kp.pt.x + offset) - offset + 0.5;
     cy = cvRound(kp.pt.y - offset) + offset + 0.5;
-  }
-  for (int r = 0; r <= kPatch; ++r) {
-    const double ri = r - kPatch / 2;
-    for (int c = 0; c <= kPatch; ++c) {
-      const double ci = c - kPatch / 2;
-      const double px = cx + ri * ux + ci * vx, py = cy + ri * uy + ci * vy;
-      const double x0 = std::clamp(px - half, 0.0, static_cast<double>(cols));
-      const double x1 = std::clamp(px + half, 0.0, static_cast<double>(cols));
-      const double y0 = std::clamp(py - half, 0.0, static_cast<double>(rows));
-      const double y1 = std::clamp(py + half, 0.0, static_cast<double>(rows));
-      const double area = (x1 - x0) * (y1 - y0);
-      double v;
-      if (area > 1e-6) {
-        v = (F(x1, y1) - F(x0, y1) - F(x1, y0) + F(x0, y0)) / area;
-      } else {
-        const int x = std::clamp(static_cast<int>(std::floor(px)), 0, cols - 1);
-        const int y = std::clamp(static_cast<int>(std::floor(py)), 0, rows - 1);
-        v = integral.box(x, y, x + 1, y + 1);
+    double X[kN + 1], Y[kN + 1];
+    for (int k = 0; k <= kN; ++k) {
+      X[k] = std::clamp(cx + (k - 10.5) * f, 0.0, fcols);
+      Y[k] = std::clamp(cy - (k - 10.5) * f, 0.0, frows);
+    }
+    ref = *integral.at(static_cast<int>(Y[kN]), static_cast<int>(X[0]));
+    double G[kN + 1][kN + 1];
+    for (int r = 0; r <= kN; ++r)
+      for (int c = 0; c <= kN; ++c) G[r][c] = F(X[r], Y[c]);
+    for (int r = 0; r < kN; ++r)
+      for (int c = 0; c < kN; ++c) {
+        const double area = (X[r + 1] - X[r]) * (Y[c] - Y[c + 1]);
+        const double v = area > 1e-4
+                             ? (G[r + 1][c] - G[r][c] - G[r + 1][c + 1] + G[r][c + 1]) / area
+                             : nearest(cx - 0.5 + (r - 10) * f, cy - 0.5 - (c - 10) * f);
+        out[r * kN + c] = static_cast<float>(static_cast<int>(v + 0.5));  // v >= 0
       }
-      out[r * (kPatch + 1) + c] = static_cast<float>(std::nearbyint(v));
+    return;
+  }
+  const float dir = kp.angle * static_cast<float>(CV_PI / 180);
+  const float sin_dir = -std::sin(dir), cos_dir = std::cos(dir);
+  const double ux = sin_dir * f, uy = cos_dir * f;   // one patch row
+  const double vx = cos_dir * f, vy = -sin_dir * f;  // one patch column
+  const double half = 0.5 * f;
+  ref = *integral.at(std::clamp(static_cast<int>(cy), 0, rows),
+                     std::clamp(static_cast<int>(cx), 0, cols));
+  for (int r = 0; r < kN; ++r) {
+    const double ri = r - kPatch / 2;
+    const double rx = cx + ri * ux, ry = cy + ri * uy;
+    for (int c = 0; c < kN; ++c) {
+      const double ci = c - kPatch / 2;
+      const double px = rx + ci * vx, py = ry + ci * vy;
+      const double x0 = std::clamp(px - half, 0.0, fcols), x1 = std::clamp(px + half, 0.0, fcols);
+      const double y0 = std::clamp(py - half, 0.0, frows), y1 = std::clamp(py + half, 0.0, frows);
+      const double area = (x1 - x0) * (y1 - y0);
+      const double v = area > 1e-4 ? (F(x1, y1) - F(x0, y1) - F(x1, y0) + F(x0, y0)) / area
+                                   : nearest(px - 0.5, py - 0.5);
+      out[r * kN + c] = static_cast<float>(static_cast<int>(v + 0.5));  // v >= 0
     }
   }
 }

@@ -133,7 +133,7 @@ std::vector<RowRuns> maskRuns(const ScaleSpaceLayout& layout, const cv::Mat& mas
 }
 
 void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layout,
-                    const std::vector<RowRuns>* runs, HessianPyramid* out) {
+                    const std::vector<RowRuns>* runs, HessianPyramid* out, bool outer) {
   HessianPyramid& pyr = *out;
   pyr.layout = layout;
   pyr.layers.resize(static_cast<size_t>(layout.octaves) * layout.layersPerOctave());
@@ -154,6 +154,7 @@ void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layou
       const int nr = L.validCount(integral.rows()), nc = L.validCount(integral.cols());
       L.computed = nr > 0 && nc > 0;
       if (!L.computed) continue;
+      if (!outer && (l == 0 || l == layout.layers + 1)) continue;  // completeOuterLayers
       const int first = L.firstValid();
       if (!masked) {
         // Zero the cells where the filter does not fit (the rest is computed below).
@@ -185,6 +186,59 @@ void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layou
           for (const auto& [b, e] : (*octave_runs)[i]) compute(i, b, e);
         } else {
           compute(i, first, first + nc);
+        }
+      }
+    }
+  }
+}
+
+void completeOuterLayers(HessianPyramid* pyramid, const IntegralImage& integral, float threshold,
+                         const cv::Mat& mask, const std::vector<RowRuns>* runs) {
+  const ScaleSpaceLayout& lay = pyramid->layout;
+  for (int o = 0; o < lay.octaves; ++o) {
+    for (int l : {1, lay.layers}) {
+      const HessianLayer& mid = pyramid->layer(o, l);
+      if (!mid.computed) continue;
+      // The outer layer(s) next to this middle layer.
+      std::vector<int> outers;
+      if (l == 1) outers.push_back(0);
+      if (l == lay.layers) outers.push_back(lay.layers + 1);
+      const int margin = extremumMargin(*pyramid, o, l);
+      for (int outer : outers) {
+        HessianLayer& L = pyramid->layers[static_cast<size_t>(o) * lay.layersPerOctave() + outer];
+        if (!L.computed) continue;
+        const HessianFilter filter(L.size, integral.stride());
+        const int first = L.firstValid(), step = L.step;
+        auto visit = [&](int i, int j) {
+          const float* m0 = mid.row(i - 1);
+          const float* m1 = mid.row(i);
+          const float* m2 = mid.row(i + 1);
+          const float v = m1[j];
+          if (!(v > threshold)) return;
+          if (!mask.empty()) {
+            const int x = std::clamp(static_cast<int>(std::floor(pyramid->centre(o, j) + 0.5f)), 0,
+                                     mask.cols - 1);
+            const int y = std::clamp(static_cast<int>(std::floor(pyramid->centre(o, i) + 0.5f)), 0,
+                                     mask.rows - 1);
+            if (!mask.at<uint8_t>(y, x)) return;
+          }
+          if (!(v > m1[j - 1] && v > m1[j + 1] && v > m0[j - 1] && v > m0[j] && v > m0[j + 1] &&
+                v > m2[j - 1] && v > m2[j] && v > m2[j + 1]))
+            return;
+          for (int di = -1; di <= 1; ++di) {
+            const int32_t* p = integral.at(step * (i + di - first), step * (j - 1 - first));
+            detRow<0>(filter, p, 3, step,
+                      L.det.data() + static_cast<size_t>(i + di) * L.cols + j - 1);
+          }
+        };
+        for (int i = margin; i < mid.rows - margin; ++i) {
+          if (runs) {
+            for (const auto& [b, e] : (*runs)[o][i])
+              for (int j = std::max(b, margin); j < std::min(e, mid.cols - margin); ++j)
+                visit(i, j);
+          } else {
+            for (int j = margin; j < mid.cols - margin; ++j) visit(i, j);
+          }
         }
       }
     }

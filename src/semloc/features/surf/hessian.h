@@ -82,7 +82,17 @@ std::vector<RowRuns> maskRuns(const ScaleSpaceLayout& layout, const cv::Mat& mas
 // (from maskRuns; null = every valid cell). With runs, cells outside them keep stale values: only
 // findExtrema with the same runs may read the pyramid then (it reads only computed cells for any
 // extremum it can return).
+// outer = false: the outer layers (0 and layers+1 of each octave, only ever read as the
+// neighbours of extrema) are left for completeOuterLayers.
 void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layout,
-                    const std::vector<RowRuns>* runs, HessianPyramid* out);
+                    const std::vector<RowRuns>* runs, HessianPyramid* out, bool outer = true);
+
+// Computes the outer layers only where findExtrema(threshold, mask, runs) will read them: the
+// 3x3 cells next to each cell of the adjacent middle layer that is above the threshold, inside
+// the mask and a strict maximum of its 3x3 in-layer neighbourhood. The result of findExtrema is
+// then identical to that on a fully computed pyramid, at a fraction of the cost.
+void completeOuterLayers(HessianPyramid* pyramid, const IntegralImage& integral, float threshold,
+                         const cv::Mat& mask = cv::Mat(),
+                         const std::vector<RowRuns>* runs = nullptr);
 
 }  // namespace semloc::surf

@@ -75,11 +75,13 @@ class Frame {
     // The responses' storage is reused from call to call on each thread (no page faults).
     pyramid_ = std::move(pyramidStorage());
     if (mask.empty()) {
-      computeHessian(integral_, layout, nullptr, &pyramid_);
+      computeHessian(integral_, layout, nullptr, &pyramid_, false);
+      completeOuterLayers(&pyramid_, integral_, lowest);
       extrema_ = findExtrema(pyramid_, lowest);
     } else {
       const auto runs = maskRuns(layout, mask);
-      computeHessian(integral_, layout, &runs, &pyramid_);
+      computeHessian(integral_, layout, &runs, &pyramid_, false);
+      completeOuterLayers(&pyramid_, integral_, lowest, mask, &runs);
       extrema_ = findExtrema(pyramid_, lowest, mask, &runs);
     }
     responses_.reserve(extrema_.size());
