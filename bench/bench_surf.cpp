@@ -1,9 +1,12 @@
 // SURF benchmark: single-thread detect + describe time on the real ISS images (780x620), median
 // of N runs, against OpenCV's SIFT on the same images. Usage: bench_surf [RUNS] [SHARED_DIR]
+// Times are the calling thread's CPU time (CLOCK_THREAD_CPUTIME_ID), which a busy shared machine
+// disturbs much less than wall time; the wall-time medians are printed after the table.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <functional>
 #include <opencv2/core.hpp>
@@ -17,21 +20,31 @@
 namespace {
 
 struct Timing {
-  double ms = 0;
+  double ms = 0;       // median thread CPU time
+  double wall_ms = 0;  // median wall time
   size_t keypoints = 0;
 };
 
+double cpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
 Timing medianTime(int runs, const std::function<size_t()>& f) {
-  std::vector<double> t;
-  size_t n = 0;
+  std::vector<double> t, w;
+  size_t n = f();  // warm-up (first-call allocations)
   for (int r = 0; r < runs; ++r) {
+    const double c0 = cpuMs();
     const auto a = std::chrono::steady_clock::now();
     n = f();
     const auto b = std::chrono::steady_clock::now();
-    t.push_back(std::chrono::duration<double, std::milli>(b - a).count());
+    t.push_back(cpuMs() - c0);
+    w.push_back(std::chrono::duration<double, std::milli>(b - a).count());
   }
   std::sort(t.begin(), t.end());
-  return {t[t.size() / 2], n};
+  std::sort(w.begin(), w.end());
+  return {t[t.size() / 2], w[w.size() / 2], n};
 }
 
 size_t runSurf(const semloc::surf::SurfOptions& o, const cv::Mat& gray, const cv::Mat& mask) {
@@ -49,7 +62,8 @@ int main(int argc, char** argv) {
   const std::filesystem::path shared = argc > 2 ? argv[2] : SEMLOC_SHARED_DIR;
   cv::setNumThreads(1);
   const std::vector<std::string> images = {"m0000182.jpg", "m0000210.jpg", "m0004025.jpg"};
-  std::printf("Single thread, median of %d runs, ms (keypoints)\n\n", runs);
+  std::printf("Single thread, median of %d runs, CPU ms (keypoints)\n\n", runs);
+  std::string walls;
   std::printf(
       "| image | SURF h400 | SURF h400 upright | SURF dynamic 1000..5000 | "
       "SURF h400, 30%% mask | OpenCV SIFT | SURF / SIFT |\n");
@@ -85,6 +99,11 @@ int main(int argc, char** argv) {
     std::printf("| %s | %.1f (%zu) | %.1f (%zu) | %.1f (%zu) | %.1f (%zu) | %.1f (%zu) | %.2f |\n",
                 name.c_str(), a.ms, a.keypoints, u.ms, u.keypoints, d.ms, d.keypoints, m.ms,
                 m.keypoints, s.ms, s.keypoints, a.ms / s.ms);
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%s wall ms: %.1f | %.1f | %.1f | %.1f | %.1f\n", name.c_str(),
+                  a.wall_ms, u.wall_ms, d.wall_ms, m.wall_ms, s.wall_ms);
+    walls += buf;
   }
+  std::printf("\n%s", walls.c_str());
   return 0;
 }

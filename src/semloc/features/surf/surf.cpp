@@ -67,23 +67,23 @@ HessianPyramid& pyramidStorage() {
 // (interpolation, mask, orientation).
 class Frame {
  public:
-  Frame(const cv::Mat& gray, const cv::Mat& mask, const SurfOptions& o, float lowest)
+  Frame(const cv::Mat& gray, const cv::Mat& mask, const SurfOptions& o)
       : mask_(mask), integral_(gray), describer_(o.extended, o.upright, o.sampling) {
     ScaleSpaceLayout layout;
     layout.octaves = o.octaves;
     layout.layers = o.layers;
     // The responses' storage is reused from call to call on each thread (no page faults).
     pyramid_ = std::move(pyramidStorage());
-    if (mask.empty()) {
-      computeHessian(integral_, layout, nullptr, &pyramid_, false);
-      completeOuterLayers(&pyramid_, integral_, lowest);
-      extrema_ = findExtrema(pyramid_, lowest);
-    } else {
-      const auto runs = maskRuns(layout, mask);
-      computeHessian(integral_, layout, &runs, &pyramid_, false);
-      completeOuterLayers(&pyramid_, integral_, lowest, mask, &runs);
-      extrema_ = findExtrema(pyramid_, lowest, mask, &runs);
-    }
+    if (!mask.empty()) runs_ = maskRuns(layout, mask);
+    computeHessian(integral_, layout, mask.empty() ? nullptr : &runs_, &pyramid_, false);
+  }
+
+  // (Re)finds the extrema above `lowest` (any threshold used later must be >= lowest).
+  void findAbove(float lowest) {
+    const auto* runs = mask_.empty() ? nullptr : &runs_;
+    completeOuterLayers(&pyramid_, integral_, lowest, mask_, runs);
+    extrema_ = findExtrema(pyramid_, lowest, mask_, runs);
+    responses_.clear();
     responses_.reserve(extrema_.size());
     for (const auto& e : extrema_) responses_.push_back(e.response);
     state_.assign(extrema_.size(), 0);
@@ -121,6 +121,7 @@ class Frame {
   cv::Mat mask_;
   IntegralImage integral_;
   SurfDescriber describer_;
+  std::vector<RowRuns> runs_;
   HessianPyramid pyramid_;
   std::vector<Extremum> extrema_;
   std::vector<float> responses_;
@@ -175,13 +176,25 @@ void SurfFeature2D::run(const cv::Mat& gray, const cv::Mat& mask,
   require(options_.mode != ThresholdMode::kSequential,
           "surf: the sequential dynamic threshold needs detectAndCompute (it carries state)");
   const bool dynamic = options_.mode == ThresholdMode::kOnePass;
-  const float lowest =
-      static_cast<float>(dynamic ? options_.dynamic.min_threshold : options_.hessian_threshold);
-  Frame frame(gray, mask, options_, lowest);
+  Frame frame(gray, mask, options_);
+  // Extrema above the base threshold first; in one-pass mode, when they give fewer than the
+  // minimum, those above the lowest threshold (from the same responses).
+  const float base = static_cast<float>(
+      dynamic ? std::max(options_.hessian_threshold, options_.dynamic.min_threshold)
+              : options_.hessian_threshold);
+  frame.findAbove(base);
   std::vector<size_t> kept;
   if (dynamic) {
-    kept = selectOnePass(frame.responses(), options_.hessian_threshold, options_.dynamic,
-                         [&](size_t k) { return frame.accept(k); });
+    auto select = [&] {
+      return selectOnePass(frame.responses(), options_.hessian_threshold, options_.dynamic,
+                           [&](size_t k) { return frame.accept(k); });
+    };
+    kept = select();
+    if (kept.size() < static_cast<size_t>(options_.dynamic.min_features) &&
+        base > options_.dynamic.min_threshold) {
+      frame.findAbove(static_cast<float>(options_.dynamic.min_threshold));
+      kept = select();
+    }
   } else {
     kept = frame.above(options_.hessian_threshold);
   }
@@ -216,7 +229,8 @@ void SurfFeature2D::runSequential(const cv::Mat& gray, const cv::Mat& mask,
   // The responses do not depend on the threshold: compute them once for the lowest threshold
   // this frame can try, then each "detection" of the sequence is a cut of the same extrema,
   // identical to detecting again from scratch.
-  Frame frame(gray, mask, options_, static_cast<float>(sequential_->lowestNext()));
+  Frame frame(gray, mask, options_);
+  frame.findAbove(static_cast<float>(sequential_->lowestNext()));
   const double used = sequential_->run([&](double t) { return frame.above(t).size(); });
   const auto kept = frame.above(used);
   keypoints.clear();
