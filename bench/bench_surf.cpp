@@ -62,12 +62,9 @@ int main(int argc, char** argv) {
   const std::filesystem::path shared = argc > 2 ? argv[2] : SEMLOC_SHARED_DIR;
   cv::setNumThreads(1);
   const std::vector<std::string> images = {"m0000182.jpg", "m0000210.jpg", "m0004025.jpg"};
-  std::printf("Single thread, median of %d runs, CPU ms (keypoints)\n\n", runs);
-  std::string walls;
-  std::printf(
-      "| image | SURF h400 | SURF h400 upright | SURF dynamic 1000..5000 | "
-      "SURF h400, 30%% mask | OpenCV SIFT | SURF / SIFT |\n");
-  std::printf("|---|---|---|---|---|---|---|\n");
+  std::printf("Single thread, median of %d runs (after one warm-up run)\n\n", runs);
+  std::printf("| image | configuration | keypoints | CPU ms | wall ms |\n");
+  std::printf("|---|---|---|---|---|\n");
   for (const auto& name : images) {
     const cv::Mat gray =
         cv::imread((shared / "data" / "iss-real" / name).string(), cv::IMREAD_GRAYSCALE);
@@ -85,25 +82,43 @@ int main(int argc, char** argv) {
     upright.upright = true;
     semloc::surf::SurfOptions dynamic;
     dynamic.mode = semloc::surf::ThresholdMode::kOnePass;
-    const Timing a = medianTime(runs, [&] { return runSurf(fixed, gray, cv::Mat()); });
-    const Timing u = medianTime(runs, [&] { return runSurf(upright, gray, cv::Mat()); });
-    const Timing d = medianTime(runs, [&] { return runSurf(dynamic, gray, cv::Mat()); });
-    const Timing m = medianTime(runs, [&] { return runSurf(fixed, gray, mask); });
-    const Timing s = medianTime(runs, [&] {
-      auto sift = cv::SIFT::create();
+    auto detectOnly = [&](const cv::Mat& m) {
+      semloc::surf::SurfFeature2D f(fixed);
       std::vector<cv::KeyPoint> kps;
-      cv::Mat desc;
-      sift->detectAndCompute(gray, cv::noArray(), kps, desc);
+      f.detect(gray, kps, m);
       return kps.size();
-    });
-    std::printf("| %s | %.1f (%zu) | %.1f (%zu) | %.1f (%zu) | %.1f (%zu) | %.1f (%zu) | %.2f |\n",
-                name.c_str(), a.ms, a.keypoints, u.ms, u.keypoints, d.ms, d.keypoints, m.ms,
-                m.keypoints, s.ms, s.keypoints, a.ms / s.ms);
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "%s wall ms: %.1f | %.1f | %.1f | %.1f | %.1f\n", name.c_str(),
-                  a.wall_ms, u.wall_ms, d.wall_ms, m.wall_ms, s.wall_ms);
-    walls += buf;
+    };
+    struct Row {
+      const char* label;
+      Timing t;
+    };
+    std::vector<Row> rows;
+    rows.push_back({"SURF h400 detect+describe",
+                    medianTime(runs, [&] { return runSurf(fixed, gray, cv::Mat()); })});
+    rows.push_back({"SURF h400 upright detect+describe",
+                    medianTime(runs, [&] { return runSurf(upright, gray, cv::Mat()); })});
+    rows.push_back({"SURF dynamic 1000..5000 (one-pass) detect+describe",
+                    medianTime(runs, [&] { return runSurf(dynamic, gray, cv::Mat()); })});
+    rows.push_back({"SURF h400, 30% mask, detect+describe",
+                    medianTime(runs, [&] { return runSurf(fixed, gray, mask); })});
+    rows.push_back(
+        {"SURF h400 detect only", medianTime(runs, [&] { return detectOnly(cv::Mat()); })});
+    rows.push_back(
+        {"SURF h400, 30% mask, detect only", medianTime(runs, [&] { return detectOnly(mask); })});
+    rows.push_back({"OpenCV SIFT detect+describe", medianTime(runs, [&] {
+                      auto sift = cv::SIFT::create();
+                      std::vector<cv::KeyPoint> kps;
+                      cv::Mat desc;
+                      sift->detectAndCompute(gray, cv::noArray(), kps, desc);
+                      return kps.size();
+                    })});
+    for (const auto& r : rows)
+      std::printf("| %s | %s | %zu | %.1f | %.1f |\n", name.c_str(), r.label, r.t.keypoints, r.t.ms,
+                  r.t.wall_ms);
+    std::printf("| %s | SURF / SIFT (CPU) | | %.2f | |\n", name.c_str(),
+                rows[0].t.ms / rows.back().t.ms);
+    std::printf("| %s | masked / unmasked detect only (CPU) | | %.2f | |\n", name.c_str(),
+                rows[5].t.ms / rows[4].t.ms);
   }
-  std::printf("\n%s", walls.c_str());
   return 0;
 }

@@ -85,7 +85,7 @@ std::vector<RowRuns> maskRuns(const ScaleSpaceLayout& layout, const cv::Mat& mas
     const int s0 = ScaleSpaceLayout::filterSize(o, 0);
     const float offset = (s0 - 1) * 0.5f - static_cast<float>(step * ((s0 / 2) / step));
     const int margin = (ScaleSpaceLayout::filterSize(o, 2) / 2) / step + 1;
-    // Candidate cells: centre pixel inside the mask.
+    // Candidate cells: centre pixel inside the mask (and inside the extremum margin).
     std::vector<uint8_t> cand(static_cast<size_t>(rows) * cols, 0);
     std::vector<int> px(cols);
     for (int j = 0; j < cols; ++j)
@@ -95,35 +95,33 @@ std::vector<RowRuns> maskRuns(const ScaleSpaceLayout& layout, const cv::Mat& mas
           std::clamp(static_cast<int>(std::floor(step * i + offset + 0.5f)), 0, mask.rows - 1);
       const uint8_t* m = mask.ptr<uint8_t>(y);
       uint8_t* c = cand.data() + static_cast<size_t>(i) * cols;
-      for (int j = margin; j < cols - margin; ++j) c[j] = m[px[j]] != 0;
-    }
-    // Needed cells: candidates dilated by one cell; as runs per row.
-    RowRuns runs(rows);
-    std::vector<uint8_t> need(cols);
-    for (int i = 0; i < rows; ++i) {
-      std::fill(need.begin(), need.end(), 0);
-      bool any = false;
-      for (int di = -1; di <= 1; ++di) {
-        const int r = i + di;
-        if (r < 0 || r >= rows) continue;
-        const uint8_t* c = cand.data() + static_cast<size_t>(r) * cols;
-        for (int j = 0; j < cols; ++j) {
-          if (!c[j]) continue;
-          any = true;
-          need[j] = 1;
-          if (j > 0) need[j - 1] = 1;
-          if (j + 1 < cols) need[j + 1] = 1;
-        }
+      if (step == 1) {
+        for (int j = margin; j < cols - margin; ++j) c[j] = m[j] != 0;
+      } else {
+        for (int j = margin; j < cols - margin; ++j) c[j] = m[px[j]] != 0;
       }
-      if (!any) continue;
+    }
+    // Needed cells: candidates dilated by one cell (rows OR-ed, then runs widened by one).
+    RowRuns runs(rows);
+    std::vector<uint8_t> any(cols);
+    for (int i = 1; i + 1 < rows; ++i) {
+      const uint8_t* c0 = cand.data() + static_cast<size_t>(i - 1) * cols;
+      const uint8_t* c1 = c0 + cols;
+      const uint8_t* c2 = c1 + cols;
+      for (int j = 0; j < cols; ++j) any[j] = c0[j] | c1[j] | c2[j];
+      auto& r = runs[i];
       for (int j = 0; j < cols;) {
-        if (!need[j]) {
+        if (!any[j]) {
           ++j;
           continue;
         }
         int e = j;
-        while (e < cols && need[e]) ++e;
-        runs[i].emplace_back(j, e);
+        while (e < cols && any[e]) ++e;
+        const int b = std::max(j - 1, 0), end = std::min(e + 1, cols);
+        if (!r.empty() && r.back().second >= b)
+          r.back().second = end;
+        else
+          r.emplace_back(b, end);
         j = e;
       }
     }
@@ -200,44 +198,51 @@ void completeOuterLayers(HessianPyramid* pyramid, const IntegralImage& integral,
       const HessianLayer& mid = pyramid->layer(o, l);
       if (!mid.computed) continue;
       // The outer layer(s) next to this middle layer.
-      std::vector<int> outers;
-      if (l == 1) outers.push_back(0);
-      if (l == lay.layers) outers.push_back(lay.layers + 1);
+      int outers[2], n_outers = 0;
+      if (l == 1) outers[n_outers++] = 0;
+      if (l == lay.layers) outers[n_outers++] = lay.layers + 1;
       const int margin = extremumMargin(*pyramid, o, l);
-      for (int outer : outers) {
-        HessianLayer& L = pyramid->layers[static_cast<size_t>(o) * lay.layersPerOctave() + outer];
+      for (int k = 0; k < n_outers; ++k) {
+        HessianLayer& L =
+            pyramid->layers[static_cast<size_t>(o) * lay.layersPerOctave() + outers[k]];
         if (!L.computed) continue;
         const HessianFilter filter(L.size, integral.stride());
         const int first = L.firstValid(), step = L.step;
-        auto visit = [&](int i, int j) {
+        for (int i = margin; i < mid.rows - margin; ++i) {
           const float* m0 = mid.row(i - 1);
           const float* m1 = mid.row(i);
           const float* m2 = mid.row(i + 1);
-          const float v = m1[j];
-          if (!(v > threshold)) return;
+          const uint8_t* mrow = nullptr;
           if (!mask.empty()) {
-            const int x = std::clamp(static_cast<int>(std::floor(pyramid->centre(o, j) + 0.5f)), 0,
-                                     mask.cols - 1);
             const int y = std::clamp(static_cast<int>(std::floor(pyramid->centre(o, i) + 0.5f)), 0,
                                      mask.rows - 1);
-            if (!mask.at<uint8_t>(y, x)) return;
+            mrow = mask.ptr<uint8_t>(y);
           }
-          if (!(v > m1[j - 1] && v > m1[j + 1] && v > m0[j - 1] && v > m0[j] && v > m0[j + 1] &&
-                v > m2[j - 1] && v > m2[j] && v > m2[j + 1]))
-            return;
-          for (int di = -1; di <= 1; ++di) {
-            const int32_t* p = integral.at(step * (i + di - first), step * (j - 1 - first));
-            detRow<0>(filter, p, 3, step,
-                      L.det.data() + static_cast<size_t>(i + di) * L.cols + j - 1);
-          }
-        };
-        for (int i = margin; i < mid.rows - margin; ++i) {
+          auto visit = [&](int j) {
+            const float v = m1[j];
+            if (mrow) {
+              const int x = std::clamp(static_cast<int>(std::floor(pyramid->centre(o, j) + 0.5f)),
+                                       0, mask.cols - 1);
+              if (!mrow[x]) return;
+            }
+            if (!(v > m1[j - 1] && v > m1[j + 1] && v > m0[j - 1] && v > m0[j] && v > m0[j + 1] &&
+                  v > m2[j - 1] && v > m2[j] && v > m2[j + 1]))
+              return;
+            for (int di = -1; di <= 1; ++di) {
+              const int32_t* p = integral.at(step * (i + di - first), step * (j - 1 - first));
+              detRow<0>(filter, p, 3, step,
+                        L.det.data() + static_cast<size_t>(i + di) * L.cols + j - 1);
+            }
+          };
+          auto scan = [&](int b, int e) {
+            for (int j = b; j < e; ++j)
+              if (m1[j] > threshold) visit(j);
+          };
           if (runs) {
             for (const auto& [b, e] : (*runs)[o][i])
-              for (int j = std::max(b, margin); j < std::min(e, mid.cols - margin); ++j)
-                visit(i, j);
+              scan(std::max(b, margin), std::min(e, mid.cols - margin));
           } else {
-            for (int j = margin; j < mid.cols - margin; ++j) visit(i, j);
+            scan(margin, mid.cols - margin);
           }
         }
       }
