@@ -270,8 +270,39 @@ void SurfDescriber::integralPatch(const IntegralImage& integral, const cv::KeyPo
       const double x0 = std::clamp(px - half, 0.0, fcols), x1 = std::clamp(px + half, 0.0, fcols);
       const double y0 = std::clamp(py - half, 0.0, frows), y1 = std::clamp(py + half, 0.0, frows);
       const double area = (x1 - x0) * (y1 - y0);
-      const double v = area > 1e-4 ? (F(x1, y1) - F(x0, y1) - F(x1, y0) + F(x0, y0)) / area
-                                   : nearest(px - 0.5, py - 0.5);
+      double v;
+      int X0 = static_cast<int>(x0), X1 = static_cast<int>(x1);
+      int Y0 = static_cast<int>(y0), Y1 = static_cast<int>(y1);
+      if (X1 >= cols) X1 = cols - 1;
+      if (Y1 >= rows) Y1 = rows - 1;
+      if (X1 > X0 && Y1 > Y0) {
+        // Whole pixels and partial edge pixels: 3x3 integer block sums (local, exact) weighted
+        // by the covered fractions; 16 table reads.
+        const float wx[3] = {static_cast<float>(X0 + 1 - x0), 1.f, static_cast<float>(x1 - X1)};
+        const float wy[3] = {static_cast<float>(Y0 + 1 - y0), 1.f, static_cast<float>(y1 - Y1)};
+        const int xs[4] = {X0, X0 + 1, X1, X1 + 1};
+        const int ys[4] = {Y0, Y0 + 1, Y1, Y1 + 1};
+        int32_t D[4][3];
+        for (int k = 0; k < 4; ++k) {
+          const int32_t* row = S + static_cast<ptrdiff_t>(ys[k]) * stride;
+          const int32_t t0 = row[xs[0]], t1 = row[xs[1]], t2 = row[xs[2]], t3 = row[xs[3]];
+          D[k][0] = t1 - t0;
+          D[k][1] = t2 - t1;
+          D[k][2] = t3 - t2;
+        }
+        float sum = 0;
+        for (int k = 0; k < 3; ++k) {
+          const float rowsum = wx[0] * static_cast<float>(D[k + 1][0] - D[k][0]) +
+                               static_cast<float>(D[k + 1][1] - D[k][1]) +
+                               wx[2] * static_cast<float>(D[k + 1][2] - D[k][2]);
+          sum += wy[k] * rowsum;
+        }
+        v = sum / area;
+      } else if (area > 1e-4) {
+        v = (F(x1, y1) - F(x0, y1) - F(x1, y0) + F(x0, y0)) / area;
+      } else {
+        v = nearest(px - 0.5, py - 0.5);
+      }
       out[r * kN + c] = static_cast<float>(static_cast<int>(v + 0.5));  // v >= 0
     }
   }
