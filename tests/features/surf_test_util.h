@@ -65,6 +65,7 @@ struct Fidelity {
   double orientation = 0;  // median deg
   double descriptor = 0;   // median L2
   double laplacian = 0;    // share of pairs with the same sign
+  double orientation_p90 = 0, descriptor_p90 = 0;
   size_t ref = 0, ours = 0;
 };
 
@@ -106,6 +107,13 @@ inline Fidelity compareToReference(const RefFeatures& ref, const std::vector<cv:
   f.position = medianOf(dpos);
   f.orientation = medianOf(dang);
   f.descriptor = medianOf(ddesc);
+  auto p90 = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, static_cast<size_t>(0.9 * static_cast<double>(v.size())))];
+  };
+  f.orientation_p90 = p90(dang);
+  f.descriptor_p90 = p90(ddesc);
   f.laplacian = dpos.empty() ? 0 : static_cast<double>(same_sign) / dpos.size();
   return f;
 }

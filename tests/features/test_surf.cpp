@@ -320,3 +320,27 @@ TEST(SurfFeature2DInterface, DetectThenComputeEqualsDetectAndCompute) {
 
 }  // namespace
 }  // namespace semloc::test
+
+namespace semloc::test {
+namespace {
+
+TEST(SurfThreads, SameResultsWithTbbWorkers) {
+#ifndef SEMLOC_HAVE_TBB
+  GTEST_SKIP() << "semloc built without TBB";
+#else
+  SEMLOC_REQUIRE_SHARED();
+  const cv::Mat gray = cv::imread(issReal("m0000210.jpg").string(), cv::IMREAD_GRAYSCALE);
+  surf::SurfOptions one, two;
+  two.threads = 2;
+  std::vector<cv::KeyPoint> a, b;
+  cv::Mat da, db;
+  surf::SurfFeature2D(one).detectAndCompute(gray, cv::noArray(), a, da);
+  surf::SurfFeature2D(two).detectAndCompute(gray, cv::noArray(), b, db);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k].pt, b[k].pt);
+  EXPECT_EQ(cv::norm(da, db, cv::NORM_INF), 0.0);
+#endif
+}
+
+}  // namespace
+}  // namespace semloc::test
