@@ -17,6 +17,18 @@ struct Case {
   surf::PatchSampling sampling = surf::PatchSampling::kIntegral;
 };
 
+// Readable test names (and no pointer bytes in them).
+void PrintTo(const Case& c, std::ostream* os) { *os << c.reference; }
+
+std::string caseName(const ::testing::TestParamInfo<Case>& p) {
+  std::string s = p.param.reference;
+  s = s.substr(0, s.find(".csv"));
+  if (p.param.sampling == surf::PatchSampling::kWindow) s += "_window";
+  for (char& ch : s)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return s;
+}
+
 class SurfFidelity : public ::testing::TestWithParam<Case> {};
 
 TEST_P(SurfFidelity, MatchesReference) {
@@ -67,7 +79,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"m0000182.jpg", "m0000182.h400.upright.csv.gz", true, false},
                       Case{"m0000182.jpg", "m0000182.h400.extended.csv.gz", false, true},
                       Case{"m0000182.jpg", "m0000182.h400.csv.gz", false, false,
-                           surf::PatchSampling::kWindow}));
+                           surf::PatchSampling::kWindow}),
+    caseName);
 
 }  // namespace
 }  // namespace semloc::test

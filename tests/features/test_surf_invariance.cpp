@@ -121,6 +121,8 @@ struct WarpCase {
   double min_repeatability, min_matching;
 };
 
+void PrintTo(const WarpCase& c, std::ostream* os) { *os << c.name; }
+
 class SurfInvariance : public ::testing::TestWithParam<WarpCase> {};
 
 TEST_P(SurfInvariance, RepeatabilityAndMatchingScore) {
