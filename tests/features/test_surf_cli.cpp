@@ -1,0 +1,61 @@
+// The `semloc features` subcommand.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "support/test_paths.h"
+
+namespace semloc::test {
+namespace {
+
+std::string runCli(const std::string& args, int* rc) {
+  const std::string cmd = std::string(SEMLOC_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  *rc = WEXITSTATUS(pclose(p));
+  return out;
+}
+
+TEST(FeaturesCli, WritesReferenceColumns) {
+  SEMLOC_REQUIRE_SHARED();
+  TempDir tmp;
+  const auto csv = tmp / "f.csv";
+  int rc = 0;
+  const std::string out =
+      runCli("features '" + issReal("m0000182.jpg").string() +
+                 "' --features surf --threshold 400 --repeat 2 --out '" + csv.string() + "'",
+             &rc);
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("keypoints 1471"), std::string::npos) << out;
+  EXPECT_NE(out.find("time_ms"), std::string::npos) << out;
+  std::ifstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("x,y,size,angle,response,octave,laplacian,d0,", 0), 0u) << header;
+  EXPECT_NE(header.find(",d63"), std::string::npos);
+  size_t rows = 0;
+  while (std::getline(in, line)) rows += !line.empty();
+  EXPECT_EQ(rows, 1471u);
+}
+
+TEST(FeaturesCli, DynamicAndBadOptions) {
+  SEMLOC_REQUIRE_SHARED();
+  int rc = 0;
+  std::string out = runCli("features '" + issReal("m0004025.jpg").string() +
+                               "' --dynamic 300:400 --dynamic-method sequential",
+                           &rc);
+  EXPECT_EQ(rc, 0) << out;
+  out = runCli("features '" + issReal("m0004025.jpg").string() + "' --dynamic 5:1", &rc);
+  EXPECT_EQ(rc, 2) << out;
+  out = runCli("features /nonexistent.png", &rc);
+  EXPECT_EQ(rc, 2) << out;
+}
+
+}  // namespace
+}  // namespace semloc::test
