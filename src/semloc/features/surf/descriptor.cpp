@@ -265,49 +265,61 @@ void SurfDescriber::integralPatch(const IntegralImage& integral, const cv::KeyPo
     const float ff = static_cast<float>(f), fh = 0.5f * ff;
     const int ax = static_cast<int>(std::floor(cx)), ay = static_cast<int>(std::floor(cy));
     const int reach =
-        static_cast<int>(std::ceil(10.f * ff * (std::fabs(sin_dir) + std::fabs(cos_dir)) + fh)) + 2;
+        static_cast<int>(std::ceil(13.f * ff * (std::fabs(sin_dir) + std::fabs(cos_dir)) + fh)) + 2;
     if (ax - reach >= 0 && ax + reach < cols && ay - reach >= 0 && ay + reach < rows) {
       const float fx = static_cast<float>(cx - ax), fy = static_cast<float>(cy - ay);
       const float fux = sin_dir * ff, fuy = cos_dir * ff, fvx = cos_dir * ff, fvy = -sin_dir * ff;
       const int32_t* A = S + static_cast<ptrdiff_t>(ay) * stride + ax;
       const float inv_area = 1.f / (ff * ff);
-      auto ifloor = [](float v) {
-        const int i = static_cast<int>(v);
-        return v < static_cast<float>(i) ? i - 1 : i;
-      };
+      // One patch row at a time, in phases the compiler can vectorise: coordinates and
+      // weights (24 lanes, the last 3 unused), the 16 table reads per box, the weighted sums.
+      constexpr int kL = 24;
+      alignas(16) float wx0[kL], wx2[kL], wy0[kL], wy2[kL], sum[kL];
+      alignas(16) int X0[kL], X1[kL], Y0[kL], Y1[kL];
+      alignas(16) int32_t D[4][3][kL];
       for (int r = 0; r < kN; ++r) {
         const float ri = static_cast<float>(r - kPatch / 2);
         const float rx = fx + ri * fux, ry = fy + ri * fuy;
-        for (int c = 0; c < kN; ++c) {
+        for (int c = 0; c < kL; ++c) {
           const float ci = static_cast<float>(c - kPatch / 2);
           const float px = rx + ci * fvx, py = ry + ci * fvy;
           const float x0 = px - fh, x1 = px + fh, y0 = py - fh, y1 = py + fh;
-          const int X0 = ifloor(x0), X1 = ifloor(x1), Y0 = ifloor(y0), Y1 = ifloor(y1);
-          const float wx0 = static_cast<float>(X0 + 1) - x0, wx2 = x1 - static_cast<float>(X1);
-          const float wy0 = static_cast<float>(Y0 + 1) - y0, wy2 = y1 - static_cast<float>(Y1);
-          // Rows Y0, Y0+1, Y1, Y1+1 of the table at columns X0, X0+1, X1, X1+1.
-          const int32_t* t0 = A + static_cast<ptrdiff_t>(Y0) * stride;
-          const int32_t* t1 = t0 + stride;
-          const int32_t* t2 = A + static_cast<ptrdiff_t>(Y1) * stride;
-          const int32_t* t3 = t2 + stride;
-          auto diffs = [&](const int32_t* t, int32_t* d) {
-            const int32_t a0 = t[X0], a1 = t[X0 + 1], a2 = t[X1], a3 = t[X1 + 1];
-            d[0] = a1 - a0;
-            d[1] = a2 - a1;
-            d[2] = a3 - a2;
-          };
-          int32_t d0[3], d1[3], d2[3], d3[3];
-          diffs(t0, d0);
-          diffs(t1, d1);
-          diffs(t2, d2);
-          diffs(t3, d3);
-          auto rowsum = [&](const int32_t* lo, const int32_t* hi) {
-            return wx0 * static_cast<float>(hi[0] - lo[0]) + static_cast<float>(hi[1] - lo[1]) +
-                   wx2 * static_cast<float>(hi[2] - lo[2]);
-          };
-          const float sum = wy0 * rowsum(d0, d1) + rowsum(d1, d2) + wy2 * rowsum(d2, d3);
-          out[r * kN + c] = static_cast<float>(static_cast<int>(sum * inv_area + 0.5f));
+          const int ix0 = static_cast<int>(x0), ix1 = static_cast<int>(x1);
+          const int iy0 = static_cast<int>(y0), iy1 = static_cast<int>(y1);
+          // floor: truncation rounds negative values up
+          X0[c] = ix0 - (x0 < static_cast<float>(ix0));
+          X1[c] = ix1 - (x1 < static_cast<float>(ix1));
+          Y0[c] = iy0 - (y0 < static_cast<float>(iy0));
+          Y1[c] = iy1 - (y1 < static_cast<float>(iy1));
+          wx0[c] = static_cast<float>(X0[c] + 1) - x0;
+          wx2[c] = x1 - static_cast<float>(X1[c]);
+          wy0[c] = static_cast<float>(Y0[c] + 1) - y0;
+          wy2[c] = y1 - static_cast<float>(Y1[c]);
         }
+        for (int c = 0; c < kN; ++c) {
+          // Rows Y0, Y0+1, Y1, Y1+1 of the table at columns X0, X0+1, X1, X1+1.
+          const int32_t* rows4[4] = {A + static_cast<ptrdiff_t>(Y0[c]) * stride,
+                                     A + static_cast<ptrdiff_t>(Y0[c] + 1) * stride,
+                                     A + static_cast<ptrdiff_t>(Y1[c]) * stride,
+                                     A + static_cast<ptrdiff_t>(Y1[c] + 1) * stride};
+          for (int k = 0; k < 4; ++k) {
+            const int32_t* t = rows4[k];
+            const int32_t a0 = t[X0[c]], a1 = t[X0[c] + 1], a2 = t[X1[c]], a3 = t[X1[c] + 1];
+            D[k][0][c] = a1 - a0;
+            D[k][1][c] = a2 - a1;
+            D[k][2][c] = a3 - a2;
+          }
+        }
+        for (int c = 0; c < kN; ++c) {
+          float rs[3];
+          for (int k = 0; k < 3; ++k)
+            rs[k] = wx0[c] * static_cast<float>(D[k + 1][0][c] - D[k][0][c]) +
+                    static_cast<float>(D[k + 1][1][c] - D[k][1][c]) +
+                    wx2[c] * static_cast<float>(D[k + 1][2][c] - D[k][2][c]);
+          sum[c] = wy0[c] * rs[0] + rs[1] + wy2[c] * rs[2];
+        }
+        for (int c = 0; c < kN; ++c)
+          out[r * kN + c] = static_cast<float>(static_cast<int>(sum[c] * inv_area + 0.5f));
       }
       return;
     }
