@@ -57,7 +57,19 @@ size_t runSurf(const semloc::surf::SurfOptions& o, const cv::Mat& gray, const cv
 
 }  // namespace
 
+// The benchmark's 30% mask: a centred rectangle of 0.6 x 0.5 of the image.
+cv::Mat mask30(const cv::Size& size) {
+  cv::Mat mask = cv::Mat::zeros(size, CV_8U);
+  const int w = static_cast<int>(size.width * 0.6), h = static_cast<int>(size.height * 0.5);
+  mask(cv::Rect((size.width - w) / 2, (size.height - h) / 2, w, h)).setTo(255);
+  return mask;
+}
+
 int main(int argc, char** argv) {
+  if (argc == 4 && std::string(argv[1]) == "--write-mask") {  // for callgrind_counts.sh
+    const cv::Mat img = cv::imread(argv[3], cv::IMREAD_GRAYSCALE);
+    return img.empty() || !cv::imwrite(argv[2], mask30(img.size())) ? 1 : 0;
+  }
   const int runs = argc > 1 ? std::atoi(argv[1]) : 15;
   const std::filesystem::path shared = argc > 2 ? argv[2] : SEMLOC_SHARED_DIR;
   cv::setNumThreads(1);
@@ -72,10 +84,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "cannot read %s\n", name.c_str());
       return 1;
     }
-    // A centred rectangle of 30% of the image.
-    cv::Mat mask = cv::Mat::zeros(gray.size(), CV_8U);
-    const int w = static_cast<int>(gray.cols * 0.6), h = static_cast<int>(gray.rows * 0.5);
-    mask(cv::Rect((gray.cols - w) / 2, (gray.rows - h) / 2, w, h)).setTo(255);
+    const cv::Mat mask = mask30(gray.size());
 
     semloc::surf::SurfOptions fixed;
     semloc::surf::SurfOptions upright;
