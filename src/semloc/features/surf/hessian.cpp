@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace semloc::surf {
 
@@ -42,25 +43,94 @@ void detRow(const HessianFilter& f, const int32_t* p, int count, int step, float
   }
 }
 
+// det of one grid row segment from a column-decimated table: q[n] points at corner n of the
+// first cell, and corner n of cell k is q[n][k] (contiguous, so the loop vectorises).
+void detRowDecimated(const int32_t* const* q, int count, const HessianFilter& f, float* det) {
+  const float wxx = f.w_xx, wyy = f.w_yy, wxy = f.w_xy;
+  const int32_t *a0 = q[0], *a1 = q[1], *a2 = q[2], *a3 = q[3], *a4 = q[4], *a5 = q[5], *a6 = q[6],
+                *a7 = q[7];
+  const int32_t *b0 = q[8], *b1 = q[9], *b2 = q[10], *b3 = q[11], *b4 = q[12], *b5 = q[13],
+                *b6 = q[14], *b7 = q[15];
+  const int32_t *c0 = q[16], *c1 = q[17], *c2 = q[18], *c3 = q[19], *c4 = q[20], *c5 = q[21],
+                *c6 = q[22], *c7 = q[23], *c8 = q[24], *c9 = q[25], *c10 = q[26], *c11 = q[27],
+                *c12 = q[28], *c13 = q[29], *c14 = q[30], *c15 = q[31];
+  for (int k = 0; k < count; ++k) {
+    const int32_t sxx = (a0[k] - a1[k] - a2[k] + a3[k]) - 3 * (a4[k] - a5[k] - a6[k] + a7[k]);
+    const int32_t syy = (b0[k] - b1[k] - b2[k] + b3[k]) - 3 * (b4[k] - b5[k] - b6[k] + b7[k]);
+    const int32_t sxy = (c0[k] - c1[k] - c2[k] + c3[k]) - (c4[k] - c5[k] - c6[k] + c7[k]) -
+                        (c8[k] - c9[k] - c10[k] + c11[k]) + (c12[k] - c13[k] - c14[k] + c15[k]);
+    const float dxx = static_cast<float>(sxx) * wxx;
+    const float dyy = static_cast<float>(syy) * wyy;
+    const float dxy = static_cast<float>(sxy) * wxy;
+    det[k] = dxx * dyy - 0.81f * dxy * dxy;
+  }
+}
+
+// The integral table split by column phase for a sampling step: phase ph holds columns
+// ph, ph + step, ph + 2 step, ... (reused storage per thread).
+struct DecimatedTable {
+  std::vector<int32_t> data;
+  int step = 1, rows = 0, cols = 0;  // rows of the table; columns per phase
+
+  // Fills the table rows [y_lo, y_hi) and columns [x_lo, x_hi) (the rest is left stale).
+  void build(const IntegralImage& ii, int s, int y_lo, int y_hi, int x_lo, int x_hi) {
+    step = s;
+    rows = ii.rows() + 1;
+    cols = (ii.cols() + 1 + s - 1) / s;
+    data.resize(static_cast<size_t>(s) * rows * cols);
+    y_lo = std::max(y_lo, 0);
+    y_hi = std::min(y_hi, rows);
+    x_lo = std::max(x_lo, 0);
+    x_hi = std::min(x_hi, ii.cols() + 1);
+    for (int y = y_lo; y < y_hi; ++y) {
+      const int32_t* src = ii.at(y, 0);
+      for (int ph = 0; ph < s; ++ph) {
+        int32_t* dst = data.data() + (static_cast<size_t>(ph) * rows + y) * cols;
+        const int k0 = (x_lo + s - 1 - ph) / s;  // first k with ph + k s >= x_lo
+        for (int k = std::max(k0, 0), x = ph + std::max(k0, 0) * s; x < x_hi; ++k, x += s)
+          dst[k] = src[x];
+      }
+    }
+  }
+  const int32_t* at(int y, int x) const {
+    return data.data() + (static_cast<size_t>(x % step) * rows + y) * cols + x / step;
+  }
+};
+
+DecimatedTable& decimatedStorage() {
+  static thread_local DecimatedTable table;
+  return table;
+}
+
 }  // namespace
 
 HessianFilter::HessianFilter(int filter_size, int stride) : size(filter_size) {
+  // Corner coordinates first (for decimated tables), then as offsets.
+  int n = 0;
+  auto corners = [&](int x0, int y0, int x1, int y1, int* offsets) {
+    boxCorners(x0, y0, x1, y1, stride, offsets);
+    const int xs[4] = {x0, x1, x0, x1}, ys[4] = {y0, y0, y1, y1};
+    for (int k = 0; k < 4; ++k, ++n) {
+      cx[n] = xs[k];
+      cy[n] = ys[k];
+    }
+  };
   const int third = size / 3;
   const int a = scaled(2, size), b = scaled(7, size);
   // Dxx: three lobes (+1, -2, +1) side by side along x; as outer box - 3 x middle lobe.
-  boxCorners(0, a, size, b, stride, xx);
-  boxCorners(third, a, 2 * third, b, stride, xx + 4);
+  corners(0, a, size, b, xx);
+  corners(third, a, 2 * third, b, xx + 4);
   w_xx = 1.f / static_cast<float>(third * (b - a));
   // Dyy: the same along y.
-  boxCorners(a, 0, b, size, stride, yy);
-  boxCorners(a, third, b, 2 * third, stride, yy + 4);
+  corners(a, 0, b, size, yy);
+  corners(a, third, b, 2 * third, yy + 4);
   w_yy = w_xx;
   // Dxy: four boxes (+1 top-left, -1 top-right, -1 bottom-left, +1 bottom-right).
   const int c1 = scaled(1, size), c4 = scaled(4, size), c5 = scaled(5, size), c8 = scaled(8, size);
-  boxCorners(c1, c1, c4, c4, stride, xy);
-  boxCorners(c5, c1, c8, c4, stride, xy + 4);
-  boxCorners(c1, c5, c4, c8, stride, xy + 8);
-  boxCorners(c5, c5, c8, c8, stride, xy + 12);
+  corners(c1, c1, c4, c4, xy);
+  corners(c5, c1, c8, c4, xy + 4);
+  corners(c1, c5, c4, c8, xy + 8);
+  corners(c5, c5, c8, c8, xy + 12);
   w_xy = 1.f / static_cast<float>((c4 - c1) * (c4 - c1));
 }
 
@@ -142,6 +212,27 @@ void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layou
     pyr.offsets[o] = (s0 - 1) * 0.5f - static_cast<float>(step * ((s0 / 2) / step));
     const RowRuns* octave_runs = runs && !(*runs)[o].empty() ? &(*runs)[o] : nullptr;
     const bool masked = runs != nullptr;
+    DecimatedTable& dec = decimatedStorage();
+    if (step > 1 && (!masked || octave_runs)) {
+      // The part of the table the octave's cells can read: their bounding box, grown by the
+      // largest filter.
+      const int reach = ScaleSpaceLayout::filterSize(o, layout.layers + 1) + step;
+      int i_lo = 0, i_hi = integral.rows() / step, j_lo = 0, j_hi = integral.cols() / step;
+      if (octave_runs) {
+        i_lo = j_lo = std::numeric_limits<int>::max();
+        i_hi = j_hi = -1;
+        for (int i = 0; i < static_cast<int>(octave_runs->size()); ++i)
+          for (const auto& [b, e] : (*octave_runs)[i]) {
+            i_lo = std::min(i_lo, i);
+            i_hi = std::max(i_hi, i + 1);
+            j_lo = std::min(j_lo, b);
+            j_hi = std::max(j_hi, e);
+          }
+      }
+      if (i_hi > i_lo)
+        dec.build(integral, step, step * i_lo - reach, step * i_hi + reach, step * j_lo - reach,
+                  step * j_hi + reach);
+    }
     for (int l = 0; l < layout.layersPerOctave(); ++l) {
       HessianLayer& L = pyr.layers[static_cast<size_t>(o) * layout.layersPerOctave() + l];
       L.size = ScaleSpaceLayout::filterSize(o, l);
@@ -172,12 +263,15 @@ void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layou
         b = std::max(b, first);
         e = std::min(e, first + nc);
         if (e <= b) return;
-        const int32_t* p = integral.at(step * (i - first), step * (b - first));
         float* dst = L.det.data() + static_cast<size_t>(i) * L.cols + b;
-        if (step == 1)
-          detRow<1>(filter, p, e - b, 1, dst);
-        else
-          detRow<0>(filter, p, e - b, step, dst);
+        if (step == 1) {
+          detRow<1>(filter, integral.at(i - first, b - first), e - b, 1, dst);
+        } else {
+          const int y0 = step * (i - first), x0 = step * (b - first);
+          const int32_t* q[32];
+          for (int n = 0; n < 32; ++n) q[n] = dec.at(y0 + filter.cy[n], x0 + filter.cx[n]);
+          detRowDecimated(q, e - b, filter, dst);
+        }
       };
       for (int i = first; i < first + nr; ++i) {
         if (octave_runs) {

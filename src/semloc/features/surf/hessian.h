@@ -26,6 +26,7 @@ struct ScaleSpaceLayout {
 struct HessianFilter {
   int size = 0;
   int xx[8] = {}, yy[8] = {}, xy[16] = {};  // box corners: (a - b - c + d) per box
+  int cx[32] = {}, cy[32] = {};  // the same corners (xx, yy, xy) as (x, y) from the top-left
   float w_xx = 0, w_yy = 0, w_xy = 0;
 
   HessianFilter() = default;
