@@ -88,20 +88,21 @@ bool SurfDescriber::orient(const IntegralImage& integral, cv::KeyPoint& kp) cons
   int bin[256];
   int m = 0;
   const int stride = integral.stride();
-  // Corner offsets of the left/right and top/bottom halves.
-  const int L[4] = {0, half, wav * stride, wav * stride + half};
-  const int R[4] = {half, wav, wav * stride + half, wav * stride + wav};
-  const int T[4] = {0, wav, half * stride, half * stride + wav};
-  const int Bt[4] = {half * stride, half * stride + wav, wav * stride, wav * stride + wav};
-  auto box = [](const int32_t* p, const int* c) { return p[c[0]] - p[c[1]] - p[c[2]] + p[c[3]]; };
   for (int k = 0; k < n; ++k) {
     const int x = cvRound(kp.pt.x + static_cast<float>(ori_points_[k].x) * s - corner);
     const int y = cvRound(kp.pt.y + static_cast<float>(ori_points_[k].y) * s - corner);
     if (y < 0 || y >= integral.rows() + 1 - wav || x < 0 || x >= integral.cols() + 1 - wav)
       continue;
-    const int32_t* p = integral.at(y, x);
-    const float vx = static_cast<float>(box(p, R) - box(p, L)) * w;
-    const float vy = static_cast<float>(box(p, T) - box(p, Bt)) * w;
+    // Both wavelets from the 8 table values at rows and columns 0, half, wav (not the centre):
+    // dx = right half - left half, dy = top half - bottom half.
+    const int32_t* p0 = integral.at(y, x);
+    const int32_t* ph = p0 + static_cast<ptrdiff_t>(half) * stride;
+    const int32_t* pw = p0 + static_cast<ptrdiff_t>(wav) * stride;
+    const int32_t s00 = p0[0], s0h = p0[half], s0w = p0[wav];
+    const int32_t sh0 = ph[0], shw = ph[wav];
+    const int32_t sw0 = pw[0], swh = pw[half], sww = pw[wav];
+    const float vx = static_cast<float>(sww - 2 * swh - s0w + 2 * s0h + sw0 - s00) * w;
+    const float vy = static_cast<float>(2 * shw - 2 * sh0 - s0w + s00 - sww + sw0) * w;
     X[m] = vx * ori_weights_[k];
     Y[m] = vy * ori_weights_[k];
     bin[m] = cvRound(fastDegrees(Y[m], X[m]));

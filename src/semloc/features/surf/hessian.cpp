@@ -213,7 +213,10 @@ void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layou
     const RowRuns* octave_runs = runs && !(*runs)[o].empty() ? &(*runs)[o] : nullptr;
     const bool masked = runs != nullptr;
     DecimatedTable& dec = decimatedStorage();
-    if (step > 1 && (!masked || octave_runs)) {
+    // Octaves 1 and 2 read column-decimated tables (vectorised rows); the coarser ones have too
+    // few cells to pay for building them.
+    const bool decimate = step > 1 && step <= 4;
+    if (decimate && (!masked || octave_runs)) {
       // The part of the table the octave's cells can read: their bounding box, grown by the
       // largest filter.
       const int reach = ScaleSpaceLayout::filterSize(o, layout.layers + 1) + step;
@@ -266,6 +269,8 @@ void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layou
         float* dst = L.det.data() + static_cast<size_t>(i) * L.cols + b;
         if (step == 1) {
           detRow<1>(filter, integral.at(i - first, b - first), e - b, 1, dst);
+        } else if (!decimate) {
+          detRow<0>(filter, integral.at(step * (i - first), step * (b - first)), e - b, step, dst);
         } else {
           const int y0 = step * (i - first), x0 = step * (b - first);
           const int32_t* q[32];
