@@ -30,3 +30,10 @@ target_include_directories(semloc SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 # Real ISS images for the synthetic benchmark's wall textures (procedural when absent).
 target_compile_definitions(semloc PRIVATE
   SEMLOC_DEFAULT_TEXTURE_DIR="${SEMLOC_SHARED_DIR}/data/iss-real")
+
+# Optional TBB multi-threading of SURF (off at run time unless SurfOptions::threads > 1).
+find_package(TBB QUIET)
+if(TBB_FOUND)
+  target_link_libraries(semloc PRIVATE TBB::tbb)
+  target_compile_definitions(semloc PUBLIC SEMLOC_HAVE_TBB=1)
+endif()
