@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   semloc::cli::registerVersion(app);
   semloc::cli::registerRelpose(app);
   semloc::cli::registerEval(app);
+  semloc::cli::registerMap(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,12 +1,14 @@
 #pragma once
 
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 namespace semloc {
 
 // semloc's own seeded generator (SplitMix64): tiny, fast, and the same sequence on every
-// platform and standard library (std::uniform_int_distribution is not), so RANSAC results
-// repeat bit for bit for a given seed.
+// platform and standard library (std::*_distribution are implementation-defined), so RANSAC,
+// sampling and noise repeat bit for bit for a given seed.
 class Random {
  public:
   explicit Random(uint64_t seed) : state_(seed) {}
@@ -26,13 +28,22 @@ class Random {
       if (r >= threshold) return r % n;
     }
   }
+  // Uniform index in [0, n); 0 when n == 0.
+  size_t uniformIndex(size_t n) { return n == 0 ? 0 : static_cast<size_t>(below(n)); }
 
   // Uniform double in [0, 1).
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  double uniform01() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+
+  // Standard normal (Box-Muller).
+  double normal() {
+    const double u1 = 1.0 - uniform01(), u2 = uniform01();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+  }
 
  private:
   uint64_t state_;
 };
+using SplitMix64 = Random;
 
 // Mixes a base seed with an index (e.g. a frame number) into an independent stream seed.
 inline uint64_t mixSeed(uint64_t seed, uint64_t index) {
