@@ -11,6 +11,7 @@ void registerVersion(CLI::App& app);
 void registerRelpose(CLI::App& app);
 void registerEval(CLI::App& app);
 void registerMap(CLI::App& app);  // map build | info | prune, vocab train
+void registerSynth(CLI::App& app);
 
 // A progress reporter that draws "label done/total" on a terminal (stderr) and is silent
 // when stderr is not a terminal.

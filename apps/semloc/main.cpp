@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   semloc::cli::registerRelpose(app);
   semloc::cli::registerEval(app);
   semloc::cli::registerMap(app);
+  semloc::cli::registerSynth(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
