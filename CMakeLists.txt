@@ -24,6 +24,7 @@ find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(Ceres REQUIRED)
+find_package(TBB REQUIRED)
 
 add_library(semloc_warnings INTERFACE)
 target_compile_options(semloc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow

@@ -12,6 +12,7 @@ void registerRelpose(CLI::App& app);
 void registerEval(CLI::App& app);
 void registerMap(CLI::App& app);  // map build | info | prune, vocab train
 void registerSynth(CLI::App& app);
+void registerLocalize(CLI::App& app);
 
 // A progress reporter that draws "label done/total" on a terminal (stderr) and is silent
 // when stderr is not a terminal.

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   semloc::cli::registerEval(app);
   semloc::cli::registerMap(app);
   semloc::cli::registerSynth(app);
+  semloc::cli::registerLocalize(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

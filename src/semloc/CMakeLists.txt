@@ -25,5 +25,5 @@ target_include_directories(semloc PUBLIC ${CMAKE_SOURCE_DIR}/src
                                          ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(semloc
   PUBLIC ${OpenCV_LIBS} Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE semloc_warnings yaml-cpp protobuf::libprotobuf Ceres::ceres)
+  PRIVATE semloc_warnings yaml-cpp protobuf::libprotobuf Ceres::ceres TBB::tbb)
 target_include_directories(semloc SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
