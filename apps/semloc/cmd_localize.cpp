@@ -16,7 +16,7 @@ struct LocalizeArgs {
   std::string map, sequence, detections, out, mode = "semantic";
   int threads = 1, candidates = 20, early_break = 100, min_inliers = 10, fallback_inliers = 20;
   int ransac_iterations = 1000;
-  double ratio = 0.7, inlier_px = 3.0;
+  double ratio = 0.7, inlier_px = 3.0, neighbourhood_m = 1.0, neighbourhood_deg = 40;
   bool essential = false, no_refine = false, force = false;
   uint64_t seed = 0;
 };
@@ -28,6 +28,8 @@ void runLocalize(const LocalizeArgs& a) {
   o.matcher.ratio = a.ratio;
   o.early_break_landmarks = a.early_break;
   o.essential_check = a.essential;
+  o.neighbourhood_m = a.neighbourhood_m;
+  o.neighbourhood_deg = a.neighbourhood_deg;
   o.ransac.inlier_px = a.inlier_px;
   o.ransac.max_iterations = a.ransac_iterations;
   o.ransac.refine = !a.no_refine;
@@ -88,6 +90,12 @@ void registerLocalize(CLI::App& app) {
   cmd->add_option("--ratio", a->ratio, "Ratio-test threshold")->capture_default_str();
   cmd->add_option("--early-break", a->early_break,
                   "Stop matching candidates after this many landmarks (0 = off)")
+      ->capture_default_str();
+  cmd->add_option("--neighbourhood-m", a->neighbourhood_m,
+                  "Candidates within this distance of the best-scored one (0 = all, Astrobee)")
+      ->capture_default_str();
+  cmd->add_option("--neighbourhood-deg", a->neighbourhood_deg,
+                  "... and optical axes within this angle (degrees)")
       ->capture_default_str();
   cmd->add_flag("--essential-check", a->essential,
                 "Per candidate: keep only matches consistent with an essential matrix");

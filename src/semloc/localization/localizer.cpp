@@ -63,10 +63,15 @@ struct FrameIndex {
       index = std::make_unique<cv::flann::Index>(descriptors, cv::flann::LinearIndexParams(),
                                                  cvflann::FLANN_DIST_L2);
     } else {
+      // OpenCV's FLANN shuffles the points with cv::theRNG() (thread-local) and picks splits
+      // with rand(): both are seeded here and the caller's generator state is restored.
       std::lock_guard<std::mutex> lock(flannBuildMutex());
+      const cv::RNG saved = cv::theRNG();
+      cv::theRNG() = cv::RNG(mo.seed * 0x9E3779B97F4A7C15ull + 1);
       std::srand(static_cast<unsigned>(mo.seed));
       index = std::make_unique<cv::flann::Index>(
           descriptors, cv::flann::KDTreeIndexParams(mo.flann_trees), cvflann::FLANN_DIST_L2);
+      cv::theRNG() = saved;
     }
   }
 
@@ -137,6 +142,8 @@ void LocalizerOptions::Check() const {
   require(candidates >= 1, "localizer: candidates must be >= 1");
   matcher.Check();
   require(early_break_landmarks >= 0, "localizer: early_break_landmarks must be >= 0 (0 = off)");
+  require(neighbourhood_m >= 0 && neighbourhood_deg >= 0,
+          "localizer: neighbourhood_m and neighbourhood_deg must be >= 0");
   require(essential_px > 0, "localizer: essential_px must be > 0");
   require(essential_min_inliers >= 5, "localizer: essential_min_inliers must be >= 5");
   ransac.Check();
@@ -151,6 +158,8 @@ nlohmann::json LocalizerOptions::toJson() const {
           {"flann_trees", matcher.flann_trees},
           {"flann_checks", matcher.flann_checks},
           {"early_break_landmarks", early_break_landmarks},
+          {"neighbourhood_m", neighbourhood_m},
+          {"neighbourhood_deg", neighbourhood_deg},
           {"essential_check", essential_check},
           {"essential_px", essential_px},
           {"ransac_inlier_px", ransac.inlier_px},
@@ -258,7 +267,7 @@ LocalizationResult Localizer::localize(const cv::Mat& gray,
   t0 = Clock::now();
   const cv::Mat primary_desc = rowsOf(feats.descriptors, primary, !feats.binary());
   // Retrieval uses every keypoint the mode's mask let through.
-  const std::vector<RetrievalResult> cands =
+  const std::vector<RetrievalResult> all_cands =
       map_.queryFrames(feats.descriptors, options_.candidates);
   r.ms.retrieval = msSince(t0);
 
@@ -307,6 +316,17 @@ LocalizationResult Localizer::localize(const cv::Mat& gray,
     return cm;
   };
   std::vector<CandidateMatches> matched;
+  std::vector<RetrievalResult> cands;
+  for (const RetrievalResult& c : all_cands) {
+    if (options_.neighbourhood_m > 0 && !cands.empty()) {
+      const Rigid3& T0 = map_.frames[cands.front().frame].T_world_cam;
+      const Rigid3& T1 = map_.frames[c.frame].T_world_cam;
+      if ((T0.translation() - T1.translation()).norm() > options_.neighbourhood_m ||
+          angleBetweenDeg(T0.linear().col(2), T1.linear().col(2)) > options_.neighbourhood_deg)
+        continue;
+    }
+    cands.push_back(c);
+  }
   {
     std::unordered_set<int> seen;
     for (size_t ci = 0; ci < cands.size(); ++ci) {

@@ -31,14 +31,20 @@ struct LocalizerOptions {
   int candidates = 20;  // vocabulary-tree candidates matched (ranked by landmark matches)
   MatcherOptions matcher{.ratio = 0.7};
   int early_break_landmarks = 100;  // stop matching candidates after this many landmarks (0 = off)
-  bool essential_check = false;     // per candidate: keep only matches consistent with an E
-  double essential_px = 2.0;        // its inlier bound (pixels)
-  int essential_min_inliers = 8;    // candidates with fewer E inliers are dropped
-  AbsolutePoseOptions ransac;       // 3 px, 1000 iterations, Cauchy refinement
-  int min_inliers = 10;             // success bound
-  int fallback_inliers = 20;        // semantic-fallback: accept the semantic pose at this many
-  uint64_t seed = 0;                // per-query RANSAC seed (the batch runner mixes in the frame)
-  bool force_extractor = false;     // allow extractor settings other than the map's
+  // Candidates must lie near the best-scored one (camera centres within this many metres and
+  // optical axes within this many degrees): a query is in one place, and far candidates only
+  // bring matches of look-alike objects elsewhere (the module's mirrored walls). 0 = off
+  // (Astrobee: every candidate).
+  double neighbourhood_m = 1.0;
+  double neighbourhood_deg = 40;
+  bool essential_check = false;   // per candidate: keep only matches consistent with an E
+  double essential_px = 2.0;      // its inlier bound (pixels)
+  int essential_min_inliers = 8;  // candidates with fewer E inliers are dropped
+  AbsolutePoseOptions ransac;     // 3 px, 1000 iterations, Cauchy refinement
+  int min_inliers = 10;           // success bound
+  int fallback_inliers = 20;      // semantic-fallback: accept the semantic pose at this many
+  uint64_t seed = 0;              // per-query RANSAC seed (the batch runner mixes in the frame)
+  bool force_extractor = false;   // allow extractor settings other than the map's
 
   void Check() const;  // throws OptionError
   nlohmann::json toJson() const;

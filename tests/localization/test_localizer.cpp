@@ -1,0 +1,245 @@
+// Relocalizer tests on a small synthetic dataset (640x480, `--changes none`): a map built from
+// the survey frames that look at td_yaw's wall, and td_yaw's query frames. The dataset and the
+// map are made once per test binary run and shared by every test here.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "semloc/io/dataset.h"
+#include "semloc/io/image.h"
+#include "semloc/localization/sequence_localizer.h"
+#include "semloc/map/map_builder.h"
+#include "semloc/map/sparse_map.h"
+#include "semloc/synth/generator.h"
+#include "semloc/util/error.h"
+#include "support/test_paths.h"
+
+namespace semloc {
+namespace {
+
+constexpr int kQueryFrames = 12;
+constexpr int kSurveyFrames = 60;
+
+// The shared fixture: dataset, map and the query sequence.
+struct LocalizationFixture {
+  std::filesystem::path dir;
+  std::filesystem::path map_path;
+  SparseMap map;
+  SequenceData query;
+  std::optional<DetectionSet> detections;
+
+  LocalizationFixture() {
+    dir = std::filesystem::temp_directory_path() /
+          ("semloc_localization_fixture_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    SynthOptions o;
+    o.sequences = {"td_yaw"};
+    o.frames = kQueryFrames;
+    o.map_frames = kSurveyFrames;
+    o.changes = ChangeLevel::kNone;
+    o.stats_frames = 0;
+    o.threads = 2;
+    o.texture_dir = test::haveShared() ? test::issReal("").string() : "";
+    generateSynthDataset(o, dir);
+    query = readSequence(dir / "td_yaw", {.require_groundtruth = true});
+    detections = query.detections;
+    // The map: survey frames near the queries and looking the same way (a small, fast map).
+    SequenceSource src;
+    src.dir = dir / kMapSequenceName;
+    MapSequence seq = loadMapSequence(src);
+    std::vector<SequenceImage> kept;
+    for (const auto& im : seq.images) {
+      bool near = false;
+      for (const auto& q : query.frames) {
+        const Rigid3& Tq = *q.T_world_cam;
+        const double d = (Tq.translation() - im.T_world_cam.translation()).norm();
+        const double axis_deg = angleBetweenDeg(Tq.linear().col(2), im.T_world_cam.linear().col(2));
+        near = near || (d < 1.2 && axis_deg < 50);
+      }
+      if (near) kept.push_back(im);
+    }
+    seq.images = kept;
+    MapBuildOptions mo;
+    map = buildMap(seq, mo).map;
+    map_path = dir / "td_yaw.map";
+    saveMap(map_path, map);
+  }
+  ~LocalizationFixture() {
+    if (!std::getenv("SEMLOC_KEEP_TEST_DIRS")) std::filesystem::remove_all(dir);
+  }
+};
+
+LocalizationFixture& fixture() {
+  static LocalizationFixture f;
+  return f;
+}
+
+SequenceLocalization run(LocalizationMode mode, int threads, uint64_t seed = 0) {
+  LocalizerOptions o;
+  o.mode = mode;
+  o.seed = seed;
+  const Localizer loc(fixture().map, o);
+  const auto& f = fixture();
+  return localizeSequence(loc, f.query, f.detections ? &*f.detections : nullptr, threads);
+}
+
+std::string trajectoryText(const SequenceLocalization& s) {
+  std::ostringstream o;
+  o.precision(17);
+  for (const auto& p : s.trajectory()) o << p.timestamp_ns << " " << p.T_world_cam.matrix() << "\n";
+  return o.str();
+}
+
+TEST(Localization, ModeNamesAndOptionChecks) {
+  for (const auto& n : localizationModeNames())
+    EXPECT_EQ(localizationModeName(localizationModeFromName(n)), n);
+  EXPECT_THROW(localizationModeFromName("semantics"), OptionError);
+  LocalizerOptions o;
+  EXPECT_NO_THROW(o.Check());
+  o.min_inliers = 3;
+  EXPECT_THROW(o.Check(), OptionError);
+  o = {};
+  o.fallback_inliers = 5;
+  EXPECT_THROW(o.Check(), OptionError);
+  o = {};
+  o.candidates = 0;
+  EXPECT_THROW(o.Check(), OptionError);
+}
+
+// The accuracy check (none changes): >= 95% within 0.3 m / 5 deg, medians < 3 cm and
+// 0.5 deg, in baseline and semantic-fallback.
+TEST(Localization, BaselineAndFallbackAccurateWithoutChanges) {
+  ASSERT_GT(fixture().map.landmarks.size(), 100u);
+  for (LocalizationMode mode : {LocalizationMode::kBaseline, LocalizationMode::kSemanticFallback}) {
+    const SequenceLocalization s = run(mode, 2);
+    const LocalizationSummary sum = summarize(s);
+    SCOPED_TRACE(localizationModeName(mode) + ": " + sum.toText());
+    ASSERT_EQ(sum.with_groundtruth, kQueryFrames);
+    EXPECT_GE(sum.success_rate, 0.95);
+    EXPECT_EQ(sum.confidently_wrong, 0);
+    EXPECT_LT(sum.median_error_m, 0.03);
+    EXPECT_LT(sum.median_error_deg, 0.5);
+  }
+}
+
+TEST(Localization, SemanticModesRunAndReportTheirMatchSet) {
+  for (LocalizationMode mode : {LocalizationMode::kSemantic, LocalizationMode::kExcludeMovable}) {
+    const SequenceLocalization s = run(mode, 2);
+    const LocalizationSummary sum = summarize(s);
+    SCOPED_TRACE(localizationModeName(mode) + ": " + sum.toText());
+    // The paper's mode alone is not asserted accurate here: few static boxes per frame, and
+    // look-alike objects elsewhere in the module (see docs/RESULTS.md).
+    if (mode == LocalizationMode::kExcludeMovable) {
+      EXPECT_EQ(sum.confidently_wrong, 0);
+    }
+    for (const auto& f : s.frames) {
+      EXPECT_EQ(f.result.match_set,
+                mode == LocalizationMode::kSemantic ? "semantic" : "non-movable");
+      EXPECT_LE(f.result.candidates, 20);
+    }
+    if (mode == LocalizationMode::kExcludeMovable) {
+      EXPECT_GE(sum.success_rate, 0.9);
+    }
+  }
+}
+
+TEST(Localization, SameResultsForOneAndFourThreadsAndTheSameSeed) {
+  const SequenceLocalization a = run(LocalizationMode::kSemanticFallback, 1, 7);
+  const SequenceLocalization b = run(LocalizationMode::kSemanticFallback, 4, 7);
+  const SequenceLocalization c = run(LocalizationMode::kSemanticFallback, 1, 7);
+  EXPECT_EQ(a.framesCsv(false), b.framesCsv(false));
+  EXPECT_EQ(trajectoryText(a), trajectoryText(b));
+  EXPECT_EQ(a.framesCsv(false), c.framesCsv(false));
+  EXPECT_EQ(trajectoryText(a), trajectoryText(c));
+}
+
+TEST(Localization, LibraryApiSingleImageAndBadInput) {
+  const auto& f = fixture();
+  LocalizerOptions fo;
+  fo.mode = LocalizationMode::kBaseline;
+  const Localizer loc(f.map, fo);
+  const SequenceFrame& q = f.query.frames[kQueryFrames / 2];
+  const cv::Mat gray = loadGray(q.image);
+  const LocalizationResult r = loc.localize(gray, f.detections->find(q.key));
+  EXPECT_TRUE(r.success);
+  EXPECT_GE(r.inliers, 10);
+  EXPECT_LT((r.T_world_cam.translation() - q.T_world_cam->translation()).norm(), 0.1);
+  EXPECT_GT(r.ms.total, 0);
+  // The same call again gives the same pose (seeded).
+  const LocalizationResult r2 = loc.localize(gray, f.detections->find(q.key));
+  EXPECT_TRUE(r2.T_world_cam.isApprox(r.T_world_cam, 0));
+  // An image of another size is refused; an empty image too.
+  cv::Mat small;
+  cv::resize(gray, small, {gray.cols / 2, gray.rows / 2});
+  EXPECT_THROW(loc.localize(small, {}), InputError);
+  EXPECT_THROW(loc.localize(cv::Mat(), {}), OptionError);
+  // No detections: semantic finds nothing to use and fails cleanly.
+  LocalizerOptions so;
+  so.mode = LocalizationMode::kSemantic;
+  const Localizer semantic(f.map, so);
+  const LocalizationResult none = semantic.localize(gray, {});
+  EXPECT_FALSE(none.success);
+  EXPECT_EQ(none.keypoints, 0);
+}
+
+struct CliResult {
+  int code = -1;
+  std::string output;
+};
+CliResult runCli(const std::string& args) {
+  const std::string cmd = std::string(SEMLOC_CLI) + " " + args + " 2>&1";
+  CliResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(Localization, CliWritesTrajectoryAndFrames) {
+  const auto& f = fixture();
+  test::TempDir tmp;
+  const auto out = tmp / "out";
+  const CliResult r = runCli("localize --map " + f.map_path.string() + " --sequence " +
+                             (f.dir / "td_yaw").string() +
+                             " --mode semantic-fallback --threads 2 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("within 0.3 m / 5 deg"), std::string::npos) << r.output;
+  const Trajectory t = readTrajectory(out / "trajectory.txt");
+  EXPECT_GE(t.size(), static_cast<size_t>(kQueryFrames * 9 / 10));
+  std::ifstream csv(out / "frames.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("timestamp_ns,key,success,keypoints,candidates,matches,inliers,rms_px,"
+                         "match_set",
+                         0),
+            0u);
+  EXPECT_NE(header.find("ms_ransac"), std::string::npos);
+  int lines = 0;
+  for (std::string l; std::getline(csv, l);) ++lines;
+  EXPECT_EQ(lines, kQueryFrames);
+  EXPECT_TRUE(std::filesystem::exists(out / "summary.json"));
+  // Bad mode and missing map: exit code 2 with a message.
+  const CliResult bad = runCli("localize --map " + f.map_path.string() + " --sequence " +
+                               (f.dir / "td_yaw").string() + " --mode paper --out " + out.string());
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  const CliResult missing =
+      runCli("localize --map " + (tmp / "none.map").string() + " --sequence " +
+             (f.dir / "td_yaw").string() + " --out " + out.string());
+  EXPECT_EQ(missing.code, 2) << missing.output;
+  EXPECT_NE(missing.output.find("none.map"), std::string::npos) << missing.output;
+}
+
+}  // namespace
+}  // namespace semloc
