@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   semloc::cli::registerMap(app);
   semloc::cli::registerSynth(app);
   semloc::cli::registerFeatures(app);
+  semloc::cli::registerLocalize(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -25,15 +25,12 @@ target_include_directories(semloc PUBLIC ${CMAKE_SOURCE_DIR}/src
                                          ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(semloc
   PUBLIC ${OpenCV_LIBS} Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE semloc_warnings yaml-cpp protobuf::libprotobuf Ceres::ceres)
+  PRIVATE semloc_warnings yaml-cpp protobuf::libprotobuf Ceres::ceres TBB::tbb)
 target_include_directories(semloc SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 # Real ISS images for the synthetic benchmark's wall textures (procedural when absent).
 target_compile_definitions(semloc PRIVATE
   SEMLOC_DEFAULT_TEXTURE_DIR="${SEMLOC_SHARED_DIR}/data/iss-real")
 
-# Optional TBB multi-threading of SURF (off at run time unless SurfOptions::threads > 1).
-find_package(TBB QUIET)
-if(TBB_FOUND)
-  target_link_libraries(semloc PRIVATE TBB::tbb)
-  target_compile_definitions(semloc PUBLIC SEMLOC_HAVE_TBB=1)
-endif()
+# TBB (required by the relocalizer) also serves SURF's optional multi-threading (off at run time
+# unless SurfOptions::threads > 1).
+target_compile_definitions(semloc PUBLIC SEMLOC_HAVE_TBB=1)
