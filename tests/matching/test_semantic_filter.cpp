@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <random>
 
 #include "semloc/matching/matcher.h"
@@ -81,6 +82,9 @@ TEST(Matcher, RatioTestAndMutualCheckAndDeterminism) {
   MatcherOptions o;
   o.seed = 7;
   const auto a = matchDescriptors(d0, d1, cv::NORM_L2, o);
+  // OpenCV's global generator state must not leak into the kd-trees.
+  for (int i = 0; i < 1000; ++i) cv::theRNG().next();
+  std::srand(12345);
   const auto b = matchDescriptors(d0, d1, cv::NORM_L2, o);
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i) {

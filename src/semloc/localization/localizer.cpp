@@ -25,13 +25,6 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// FLANN draws its kd-tree split choices from rand(); building under one lock after srand(seed)
-// makes the trees, and so the matches, repeat exactly (as matching/matcher.cpp does).
-std::mutex& flannBuildMutex() {
-  static std::mutex m;
-  return m;
-}
-
 // The map features of one frame that a query may match: rows of keypoints with a landmark
 // (optionally only landmarks of some classes), their descriptors and a search index built once.
 struct FrameIndex {
@@ -59,20 +52,7 @@ struct FrameIndex {
       return;
     }
     d.convertTo(descriptors, CV_32F);
-    if (descriptors.rows <= 64) {
-      index = std::make_unique<cv::flann::Index>(descriptors, cv::flann::LinearIndexParams(),
-                                                 cvflann::FLANN_DIST_L2);
-    } else {
-      // OpenCV's FLANN shuffles the points with cv::theRNG() (thread-local) and picks splits
-      // with rand(): both are seeded here and the caller's generator state is restored.
-      std::lock_guard<std::mutex> lock(flannBuildMutex());
-      const cv::RNG saved = cv::theRNG();
-      cv::theRNG() = cv::RNG(mo.seed * 0x9E3779B97F4A7C15ull + 1);
-      std::srand(static_cast<unsigned>(mo.seed));
-      index = std::make_unique<cv::flann::Index>(
-          descriptors, cv::flann::KDTreeIndexParams(mo.flann_trees), cvflann::FLANN_DIST_L2);
-      cv::theRNG() = saved;
-    }
+    index = buildFloatIndex(descriptors, mo);
   }
 
   // Ratio-test matches of query rows against this frame: (query row, index row).

@@ -18,12 +18,29 @@ void MatcherOptions::Check() const {
 
 namespace {
 
-// FLANN draws its kd-tree split choices from the C library's rand(); building under one lock
-// after srand(seed) makes the trees, and so the matches, repeat exactly.
 std::mutex& flannMutex() {
   static std::mutex m;
   return m;
 }
+
+}  // namespace
+
+std::unique_ptr<cv::flann::Index> buildFloatIndex(const cv::Mat& descriptors_f32,
+                                                  const MatcherOptions& options) {
+  if (descriptors_f32.rows <= 64)  // tiny sets: exact search
+    return std::make_unique<cv::flann::Index>(descriptors_f32, cv::flann::LinearIndexParams(),
+                                              cvflann::FLANN_DIST_L2);
+  std::lock_guard<std::mutex> lock(flannMutex());
+  const cv::RNG saved = cv::theRNG();
+  cv::theRNG() = cv::RNG(options.seed * 0x9E3779B97F4A7C15ull + 1);
+  std::srand(static_cast<unsigned>(options.seed));
+  auto index = std::make_unique<cv::flann::Index>(
+      descriptors_f32, cv::flann::KDTreeIndexParams(options.flann_trees), cvflann::FLANN_DIST_L2);
+  cv::theRNG() = saved;
+  return index;
+}
+
+namespace {
 
 // Returns, for each row of `query`, its two nearest rows of `train` (indices, distances);
 // index -1 when absent.
@@ -48,20 +65,10 @@ void knn2(const cv::Mat& query, const cv::Mat& train, int norm, const MatcherOpt
   query.convertTo(q, CV_32F);
   train.convertTo(t, CV_32F);
   cv::Mat idx(query.rows, k, CV_32S), d(query.rows, k, CV_32F);
-  if (t.rows <= 64) {
-    // Tiny sets: exact search (FLANN's trees need a few points to be meaningful).
-    cv::flann::Index index(t, cv::flann::LinearIndexParams(), cvflann::FLANN_DIST_L2);
-    index.knnSearch(q, idx, d, k, cv::flann::SearchParams());
-  } else {
-    std::unique_ptr<cv::flann::Index> index;
-    {
-      std::lock_guard<std::mutex> lock(flannMutex());
-      std::srand(static_cast<unsigned>(o.seed));
-      index = std::make_unique<cv::flann::Index>(t, cv::flann::KDTreeIndexParams(o.flann_trees),
-                                                 cvflann::FLANN_DIST_L2);
-    }
-    index->knnSearch(q, idx, d, k, cv::flann::SearchParams(o.flann_checks));
-  }
+  const auto index = buildFloatIndex(t, o);
+  index->knnSearch(
+      q, idx, d, k,
+      t.rows <= 64 ? cv::flann::SearchParams() : cv::flann::SearchParams(o.flann_checks));
   for (int i = 0; i < query.rows; ++i)
     for (int j = 0; j < k; ++j) {
       indices.at<int>(i, j) = idx.at<int>(i, j);

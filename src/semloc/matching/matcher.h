@@ -1,7 +1,9 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <opencv2/core.hpp>
+#include <opencv2/flann.hpp>
 #include <vector>
 
 #include "semloc/features/extractor.h"
@@ -17,6 +19,13 @@ struct MatcherOptions {
 
   void Check() const;
 };
+
+// A FLANN index over float (CV_32F) descriptors: exact search for up to 64 rows, randomised
+// kd-trees above. OpenCV's FLANN shuffles points with cv::theRNG() and picks splits with rand():
+// both are seeded from options.seed under one lock (the caller's cv::theRNG() is restored), so
+// the same descriptors and seed give the same index and the same matches, in any thread.
+std::unique_ptr<cv::flann::Index> buildFloatIndex(const cv::Mat& descriptors_f32,
+                                                  const MatcherOptions& options);
 
 // k-NN matching with the ratio test: FLANN kd-trees for float descriptors, exact Hamming for
 // binary ones. queryIdx indexes d0, trainIdx indexes d1. Results are sorted by queryIdx.
