@@ -7,29 +7,14 @@
 
 #include "semloc/semantic/detections.h"
 #include "semloc/util/atomic_file.h"
+#include "support/cli.h"
 #include "support/synthetic_pairs.h"
 #include "support/test_paths.h"
 
 namespace semloc {
 namespace {
 
-struct RunResult {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
-
-RunResult runCli(const std::string& args) {
-  const std::string cmd = std::string(SEMLOC_CLI) + " " + args + " 2>&1";
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using test::runCli;
 
 TEST(Cli, HelpListsSubcommandsAndVersion) {
   const auto help = runCli("--help");
@@ -148,6 +133,8 @@ TEST_F(CliRelpose, RelposeAllModesOnSyntheticPairs) {
 namespace semloc {
 namespace {
 
+using test::runCli;
+
 TEST(CliEval, PrintsSuccessRateAndWritesFiles) {
   test::TempDir tmp;
   std::ofstream(tmp / "gt.txt") << "100 0 0 0 0 0 0 1\n200 1 0 0 0 0 0 1\n300 2 0 0 0 0 0 1\n";
@@ -170,6 +157,8 @@ TEST(CliEval, PrintsSuccessRateAndWritesFiles) {
 
 namespace semloc {
 namespace {
+
+using test::runCli;
 
 // YOLO label files give the same detections as the JSON file, and the same matches.
 TEST(CliRelposeYolo, YoloFolderMatchesJson) {

@@ -6,20 +6,17 @@
 #include <fstream>
 #include <string>
 
+#include "support/cli.h"
 #include "support/test_paths.h"
 
 namespace semloc::test {
 namespace {
 
+// The output of `semloc ARGS`, with its exit code in *rc.
 std::string runCli(const std::string& args, int* rc) {
-  const std::string cmd = std::string(SEMLOC_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  *rc = WEXITSTATUS(pclose(p));
-  return out;
+  const CliResult r = test::runCli(args);
+  *rc = r.code;
+  return r.output;
 }
 
 TEST(FeaturesCli, WritesReferenceColumns) {

@@ -20,6 +20,7 @@
 #include "semloc/map/sparse_map.h"
 #include "semloc/synth/generator.h"
 #include "semloc/util/error.h"
+#include "support/cli.h"
 #include "support/test_paths.h"
 
 namespace semloc {
@@ -190,22 +191,8 @@ TEST(Localization, LibraryApiSingleImageAndBadInput) {
   EXPECT_EQ(none.keypoints, 0);
 }
 
-struct CliResult {
-  int code = -1;
-  std::string output;
-};
-CliResult runCli(const std::string& args) {
-  const std::string cmd = std::string(SEMLOC_CLI) + " " + args + " 2>&1";
-  CliResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using test::CliResult;
+using test::runCli;
 
 TEST(Localization, CliWritesTrajectoryAndFrames) {
   const auto& f = fixture();
