@@ -10,6 +10,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "semloc/evaluation/error_stats.h"
 #include "semloc/geometry/pose.h"
 #include "semloc/io/image.h"
 #include "semloc/io/trajectory.h"
@@ -49,15 +50,6 @@ std::string SequenceLocalization::framesCsv(bool timings) const {
   }
   return o.str();
 }
-
-namespace {
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-}  // namespace
 
 nlohmann::json LocalizationSummary::toJson() const {
   return {{"frames", frames},
@@ -99,9 +91,9 @@ LocalizationSummary summarize(const SequenceLocalization& s, double bound_m, dou
       ++out.confidently_wrong;
   }
   out.success_rate = out.with_groundtruth ? double(out.within_bounds) / out.with_groundtruth : 0;
-  out.median_error_m = median(em);
-  out.median_error_deg = median(ed);
-  out.median_total_ms = median(ms);
+  out.median_error_m = ErrorStats::of(em).median;
+  out.median_error_deg = ErrorStats::of(ed).median;
+  out.median_total_ms = ErrorStats::of(ms).median;
   return out;
 }
 
