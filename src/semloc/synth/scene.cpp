@@ -5,13 +5,13 @@
 
 namespace semloc {
 
-namespace {
-
 nlohmann::json poseJson(const Rigid3& T) {
   const Eigen::Quaterniond q(T.rotation());
   const Eigen::Vector3d t = T.translation();
   return {{"t", {t.x(), t.y(), t.z()}}, {"q_xyzw", {q.x(), q.y(), q.z(), q.w()}}};
 }
+
+namespace {
 
 int texW(double metres) {
   return std::max(4, static_cast<int>(std::lround(metres / TextureFactory::kTexelM)));

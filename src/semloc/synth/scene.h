@@ -99,6 +99,9 @@ class ObjectFactory {
 };
 
 // Builds the module and its year-0 scene from a seed.
+// A pose as scene.json / changes.json store it: {"t": [x, y, z], "q_xyzw": [x, y, z, w]}.
+nlohmann::json poseJson(const Rigid3& T);
+
 SynthWorld buildSynthWorld(uint64_t seed, const TextureFactory& textures);
 
 }  // namespace semloc

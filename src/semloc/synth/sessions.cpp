@@ -7,12 +7,6 @@ namespace semloc {
 
 namespace {
 
-nlohmann::json poseJson(const Rigid3& T) {
-  const Eigen::Quaterniond q(T.rotation());
-  const Eigen::Vector3d t = T.translation();
-  return {{"t", {t.x(), t.y(), t.z()}}, {"q_xyzw", {q.x(), q.y(), q.z(), q.w()}}};
-}
-
 Eigen::Vector3d objectCentre(const SceneObject& o) { return o.pose.translation(); }
 
 Lighting sessionLighting(SynthRng& rng, const SceneState& state, ChangeLevel level, bool year0) {
