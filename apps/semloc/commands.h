@@ -14,6 +14,7 @@ void registerMap(CLI::App& app);  // map build | info | prune, vocab train
 void registerSynth(CLI::App& app);
 void registerFeatures(CLI::App& app);
 void registerLocalize(CLI::App& app);
+void registerDemo(CLI::App& app);
 
 // A progress reporter that draws "label done/total" on a terminal (stderr) and is silent
 // when stderr is not a terminal.

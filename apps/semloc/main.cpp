@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   semloc::cli::registerSynth(app);
   semloc::cli::registerFeatures(app);
   semloc::cli::registerLocalize(app);
+  semloc::cli::registerDemo(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -354,7 +354,15 @@ MapBuildResult buildMap(const MapSequence& seq, const MapBuildOptions& options,
       const cv::Mat gray = loadGray(im.path);
       if (gray.cols != camera.width || gray.rows != camera.height)
         throw InputError(im.path.string() + ": image size differs from the camera's");
-      Features f = extractor->extract(gray);
+      // --keep static is the paper's map: features detected only inside static-class boxes
+      // (masking before detection, so a dynamic threshold spends its budget there).
+      std::vector<Detection> boxes;
+      if (seq.detections)
+        boxes = clipDetections(seq.detections->find(im.name), gray.size(), im.name);
+      const cv::Mat mask = options.keep == "static"
+                               ? maskFromDetections(boxes, gray.size(), map.classes.staticMask())
+                               : cv::Mat();
+      Features f = extractor->extract(gray, mask);
       MapFrame& fr = map.frames[k];
       fr.name = im.name;
       fr.timestamp_ns = im.timestamp_ns;
@@ -363,7 +371,6 @@ MapBuildResult buildMap(const MapSequence& seq, const MapBuildOptions& options,
       fr.descriptors = f.descriptors;
       map.descriptor_norm = f.norm;
       if (seq.detections) {
-        const auto boxes = clipDetections(seq.detections->find(im.name), gray.size(), im.name);
         fr.labels = labelKeypoints(fr.keypoints, boxes);
       } else {
         fr.labels.assign(fr.keypoints.size(), 0);

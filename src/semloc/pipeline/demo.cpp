@@ -1,0 +1,221 @@
+#include "semloc/pipeline/demo.h"
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include "semloc/io/dataset.h"
+#include "semloc/localization/sequence_localizer.h"
+#include "semloc/map/sparse_map.h"
+#include "semloc/synth/generator.h"
+#include "semloc/util/atomic_file.h"
+#include "semloc/util/error.h"
+
+namespace semloc {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::vector<std::string>& quickSequences() {
+  static const std::vector<std::string> s = {"td_yaw", "iva_kibo_trans", "iva_kibo_rot"};
+  return s;
+}
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+nlohmann::json readJsonIfPresent(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) return nullptr;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception&) {
+    return nullptr;
+  }
+}
+
+}  // namespace
+
+void DemoOptions::Check() const {
+  require(!out.empty(), "demo: the output folder must not be empty");
+  require(threads >= 0, "demo: threads must be >= 0");
+  require(!modes.empty(), "demo: no localization mode");
+  for (const auto& m : modes) localizationModeFromName(m);  // throws OptionError
+  ExtractorOptions e;
+  e.name = features;
+  e.dynamic_min = dynamic_min;
+  e.dynamic_max = dynamic_max;
+  e.Check();
+  synthOptions().Check();
+  mapOptions().Check();
+}
+
+SynthOptions DemoOptions::synthOptions() const {
+  SynthOptions s;
+  s.seed = seed;
+  s.changes = changes;
+  s.threads = threads;
+  if (quick) {
+    s.sequences = quickSequences();
+    s.frames = 15;
+    s.map_frames = 60;
+    s.stats_frames = 2;
+  }
+  return s;
+}
+
+MapBuildOptions DemoOptions::mapOptions() const {
+  MapBuildOptions m;
+  m.extractor.name = features;
+  m.extractor.dynamic_min = dynamic_min;
+  m.extractor.dynamic_max = dynamic_max;
+  m.seed = seed;
+  m.matcher.seed = seed;
+  m.vocabulary.seed = seed;
+  m.keep = "all";
+  return m;
+}
+
+nlohmann::json DemoOptions::toJson() const {
+  return {{"out", out.string()},
+          {"quick", quick},
+          {"seed", seed},
+          {"changes", changeLevelName(changes)},
+          {"features", features},
+          {"dynamic_min", dynamic_min},
+          {"dynamic_max", dynamic_max},
+          {"modes", modes},
+          {"threads", threads},
+          {"synth", synthOptions().toJson()},
+          {"map", mapOptions().toJson()}};
+}
+
+nlohmann::json DemoResult::toJson() const {
+  nlohmann::json st = nlohmann::json::array();
+  for (const auto& s : stages) st.push_back({{"stage", s.name}, {"seconds", s.seconds}});
+  return {{"out", out.string()},    {"report", report.string()},
+          {"sequences", sequences}, {"modes", modes},
+          {"stages", st},           {"total_seconds", total_seconds}};
+}
+
+namespace {
+
+// Stage 1: the synthetic dataset.
+void makeDataset(const DemoOptions& o, const fs::path& dir, const DemoProgress& progress) {
+  const SynthOptions so = o.synthOptions();
+  if (o.reuse) {
+    auto scene = readJsonIfPresent(dir / "scene.json");
+    nlohmann::json want = so.toJson();
+    want.erase("threads");  // the output does not depend on it
+    if (scene.is_object() && scene.contains("settings")) {
+      scene["settings"].erase("threads");
+      if (scene["settings"] == want) return;
+    }
+  }
+  std::function<void(size_t, size_t)> p;
+  if (progress) p = [&progress](size_t d, size_t t) { progress("synth", d, t); };
+  generateSynthDataset(so, dir, p);
+}
+
+// Stage 2: the full map (every keypoint; baseline, semantic-fallback, exclude-movable) and the
+// semantic map (the paper's: features detected only inside static-class boxes, static
+// landmarks only; serves `semantic`).
+void makeMaps(const DemoOptions& o, const fs::path& dataset, const fs::path& maps,
+              const DemoProgress& progress, std::vector<DemoStage>& stages) {
+  SequenceSource src;
+  src.dir = dataset / kMapSequenceName;
+  std::optional<MapSequence> seq;
+  for (const std::string keep : {"all", "static"}) {
+    const std::string name = keep == "all" ? "full" : "semantic";
+    const fs::path map_path = maps / (name + ".map"), log = maps / (name + ".map.log.json");
+    MapBuildOptions mo = o.mapOptions();
+    mo.keep = keep;
+    if (o.reuse && fs::exists(map_path)) {
+      const auto j = readJsonIfPresent(log);
+      if (j.is_object() && j.contains("options") && j["options"] == mo.toJson()) continue;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!seq) seq = loadMapSequence(src);
+    BuildProgress bp;
+    if (progress)
+      bp = [&progress, name](const std::string& stage, size_t d, size_t t) {
+        progress("map " + name + ": " + stage, d, t);
+      };
+    const MapBuildResult r = buildMap(*seq, mo, nullptr, bp);
+    saveMap(map_path, r.map);
+    writeFileAtomic(
+        log,
+        nlohmann::json({{"options", mo.toJson()}, {"stats", r.stats.toJson()}}).dump(2) + "\n");
+    stages.push_back({"map " + name, secondsSince(t0)});
+  }
+}
+
+}  // namespace
+
+DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
+  o.Check();
+  const auto t_start = std::chrono::steady_clock::now();
+  DemoResult res;
+  res.out = o.out;
+  res.modes = o.modes;
+  const fs::path dataset = o.out / "dataset", maps = o.out / "maps", runs = o.out / "runs";
+  fs::create_directories(maps);
+
+  auto t0 = std::chrono::steady_clock::now();
+  makeDataset(o, dataset, progress);
+  res.stages.push_back({"synth", secondsSince(t0)});
+  res.sequences = o.synthOptions().sequences;
+
+  makeMaps(o, dataset, maps, progress, res.stages);
+
+  // Stage 3: every query sequence in every mode. `semantic` runs on the semantic map (the
+  // paper's), the others need the unlabelled keypoints of the full map.
+  t0 = std::chrono::steady_clock::now();
+  const SparseMap full = loadMap(maps / "full.map");
+  const SparseMap semantic = loadMap(maps / "semantic.map");
+  std::vector<SequenceData> sequences;
+  size_t total_frames = 0;
+  for (const auto& name : res.sequences) {
+    sequences.push_back(readSequence(dataset / name));
+    total_frames += sequences.back().frames.size() * o.modes.size();
+  }
+  size_t done = 0;
+  for (const auto& mode_name : o.modes) {
+    LocalizerOptions lo;
+    lo.mode = localizationModeFromName(mode_name);
+    lo.seed = o.seed;
+    lo.matcher.seed = o.seed;
+    const bool on_semantic = lo.mode == LocalizationMode::kSemantic;
+    const Localizer localizer(on_semantic ? semantic : full, lo);
+    for (const auto& seq : sequences) {
+      const size_t base = done;
+      LocalizeProgress lp;
+      if (progress)
+        lp = [&progress, base, total_frames](size_t d, size_t) {
+          progress("localize", base + d, total_frames);
+        };
+      const SequenceLocalization s = localizeSequence(
+          localizer, seq, seq.detections ? &*seq.detections : nullptr, o.threads, lp);
+      done += seq.frames.size();
+      nlohmann::json settings = lo.toJson();
+      settings["map"] = on_semantic ? "maps/semantic.map" : "maps/full.map";
+      settings["sequence"] = "dataset/" + seq.name;
+      settings["detections"] = "detections.json (simulated detector)";
+      writeLocalization(runs / seq.name / mode_name, s, settings);
+    }
+  }
+  res.stages.push_back({"localize", secondsSince(t0)});
+
+  res.total_seconds = secondsSince(t_start);
+  nlohmann::json j = res.toJson();
+  j["options"] = o.toJson();
+  j["command_line"] = o.command_line;
+  writeFileAtomic(o.out / "demo.json", j.dump(2) + "\n");
+  return res;
+}
+
+}  // namespace semloc

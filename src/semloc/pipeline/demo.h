@@ -1,0 +1,66 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "semloc/map/map_builder.h"
+#include "semloc/synth/synth_options.h"
+
+namespace semloc {
+
+// `semloc demo`: the main job. Generates the default synthetic ISS module (a year-0 map survey
+// and changed query sessions), builds the full and the semantic map, localizes every query
+// sequence in every mode, runs the relative-pose experiment, evaluates and writes the report:
+//
+//   OUT/dataset/                  the synthetic dataset (docs/DATASET.md)
+//   OUT/maps/full.map             every keypoint and landmark (baseline, fallback, exclude-movable)
+//   OUT/maps/semantic.map         static classes only (the paper's map; serves `semantic`)
+//   OUT/runs/<sequence>/<mode>/   trajectory.txt, frames.csv, summary.json (semloc localize)
+//   OUT/results/                  tables (Markdown, CSV, JSON) of localization and relative pose
+//   OUT/report/index.html         the self-contained report (figures and images inside it)
+//   OUT/demo.json                 settings, inputs and time per stage
+struct DemoOptions {
+  std::filesystem::path out = "semloc-demo";
+  bool quick = false;  // >= 60 map frames, td_yaw / iva_kibo_trans / iva_kibo_rot, 15 frames each
+  uint64_t seed = 1;
+  ChangeLevel changes = ChangeLevel::kHeavy;
+  std::string features = "surf";  // the maps' extractor (the paper's)
+  // The dynamic detector threshold (Astrobee's: keep the count in [min, max] over the masked
+  // area); 0 = the extractor's fixed default threshold.
+  int dynamic_min = 1000, dynamic_max = 5000;
+  std::vector<std::string> modes = {"baseline", "semantic", "semantic-fallback", "exclude-movable"};
+  int threads = 0;           // 0 = all cores; the results do not depend on it
+  bool reuse = false;        // keep OUT/dataset and OUT/maps when their settings match
+  std::string command_line;  // shown in the report
+
+  void Check() const;  // throws OptionError
+  SynthOptions synthOptions() const;
+  MapBuildOptions mapOptions() const;
+  nlohmann::json toJson() const;
+};
+
+struct DemoStage {
+  std::string name;
+  double seconds = 0;
+};
+
+struct DemoResult {
+  std::filesystem::path out, report;
+  std::vector<std::string> sequences, modes;
+  std::vector<DemoStage> stages;
+  double total_seconds = 0;
+  std::string tables_markdown;  // localization and relative-pose tables, as printed
+  nlohmann::json toJson() const;
+};
+
+// progress(stage, done, total); stages: synth, map full, map semantic, localize, relpose,
+// evaluate, report.
+using DemoProgress = std::function<void(const std::string&, size_t, size_t)>;
+
+DemoResult runDemo(const DemoOptions& options, const DemoProgress& progress = {});
+
+}  // namespace semloc
