@@ -17,7 +17,8 @@ namespace {
 
 struct BuildArgs {
   std::string sequence, out, keep = "all", features = "sift", detections, images, poses, camera;
-  std::string pose_noise, vocabulary, log;
+  std::string pose_noise, vocabulary, log, dynamic;
+  double threshold = -1;
   int max_features = 0;
   uint64_t seed = 0;
   double ratio = 0.8;
@@ -61,6 +62,17 @@ void runBuild(const BuildArgs& a) {
   MapBuildOptions o;
   o.extractor.name = a.features;
   o.extractor.max_features = a.max_features;
+  o.extractor.threshold = a.threshold;
+  if (!a.dynamic.empty()) {
+    const auto colon = a.dynamic.find(':');
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument("no colon");
+      o.extractor.dynamic_min = std::stoi(a.dynamic.substr(0, colon));
+      o.extractor.dynamic_max = std::stoi(a.dynamic.substr(colon + 1));
+    } catch (const std::exception&) {
+      throw OptionError("--dynamic needs MIN:MAX (e.g. 1000:5000), got '" + a.dynamic + "'");
+    }
+  }
   o.matcher.ratio = a.ratio;
   o.matcher.seed = a.seed;
   o.keep = a.keep;
@@ -113,7 +125,10 @@ void registerMap(CLI::App& app) {
           "Sequence folder (gray.txt, groundtruth.txt, undistorted_calib.txt, detections.json)")
       ->required();
   build->add_option("-o,--out", b->out, "Map file to write")->required();
-  build->add_option("--keep", b->keep, "all | static (keypoints and landmarks of static classes)")
+  build
+      ->add_option(
+          "--keep", b->keep,
+          "all | static (features detected only inside static-class boxes; static landmarks)")
       ->check(CLI::IsMember({"all", "static"}))
       ->capture_default_str();
   build->add_option("--features", b->features, "Feature extractor (sift | orb | akaze | surf)")
@@ -122,6 +137,10 @@ void registerMap(CLI::App& app) {
       ->add_option("--max-features", b->max_features,
                    "Keep the N best keypoints (0 = extractor default)")
       ->capture_default_str();
+  build->add_option("--threshold", b->threshold, "Detector threshold (< 0 = extractor default)")
+      ->capture_default_str();
+  build->add_option("--dynamic", b->dynamic,
+                    "MIN:MAX dynamic threshold (surf): keep the count in [MIN, MAX]");
   build->add_option("--detections", b->detections,
                     "Detections JSON (default SEQUENCE_DIR/detections.json)");
   build->add_option("--images", b->images,

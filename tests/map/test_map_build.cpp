@@ -267,7 +267,8 @@ TEST_F(MapBuildTest, CliBuildInfoPrune) {
   EXPECT_NE(text().find("static"), std::string::npos);
   ASSERT_EQ(run("map info --json " + st), 0) << text();
   EXPECT_NE(text().find("\"landmarks_per_class\""), std::string::npos);
-  // The same build again gives the same bytes; --keep static at build time equals the prune.
+  // The same build again gives the same bytes. --keep static at build time is the paper's map:
+  // features detected only inside static-class boxes, so every keypoint is labelled static.
   const std::string map2 = (tmp / "m2.semloc").string(), st2 = (tmp / "s2.semloc").string();
   ASSERT_EQ(run("map build " + dir_.string() + " -o " + map2 +
                 " --features orb --max-features 800 --depth 3"),
@@ -276,7 +277,19 @@ TEST_F(MapBuildTest, CliBuildInfoPrune) {
   ASSERT_EQ(run("map build " + dir_.string() + " -o " + st2 +
                 " --features orb --max-features 800 --depth 3 --keep static"),
             0);
-  EXPECT_EQ(loadMap(st2).landmarks.size(), loadMap(st).landmarks.size());
+  {
+    const SparseMap built = loadMap(st2);
+    EXPECT_EQ(built.build["options"]["keep"], "static");
+    EXPECT_GT(built.landmarks.size(), 0u);
+    size_t keypoints = 0;
+    for (const auto& f : built.frames) {
+      keypoints += f.size();
+      for (auto l : f.labels) EXPECT_NE(l & built.classes.staticMask(), 0u);
+    }
+    EXPECT_GT(keypoints, 0u);
+    for (const auto& l : built.landmarks)
+      EXPECT_TRUE(built.classes.findById(l.class_id)->is_static);
+  }
   // Pose noise: seeded, and it changes the map.
   const std::string n1 = (tmp / "n1.semloc").string();
   ASSERT_EQ(run("map build " + dir_.string() + " -o " + n1 +
