@@ -85,6 +85,63 @@ TEST(TrajectoryMetrics, Sim3AlignmentRemovesASimilarity) {
   EXPECT_EQ(ev.success_rate, 1.0);
 }
 
+// The success bounds are inclusive (0.3 m and 5 deg count as within; a rounding slack of 1e-9
+// absorbs the arithmetic): a rotation of exactly 5 deg about an oblique axis together with a
+// position error of exactly 0.3 m succeeds, 5.01 deg or 0.301 m fails.
+TEST(TrajectoryMetrics, SuccessBoundsAreInclusive) {
+  const Eigen::Vector3d axis = Eigen::Vector3d(1, -2, 0.5).normalized();
+  const Eigen::Vector3d dir = Eigen::Vector3d(0.3, 0.4, -1.2).normalized();
+  auto shifted = [&](const Rigid3& G, double deg, double m) {
+    Rigid3 E = G;
+    E.linear() = G.linear() * Eigen::AngleAxisd(deg * M_PI / 180, axis).toRotationMatrix();
+    E.translation() = G.translation() + m * dir;
+    return E;
+  };
+  Trajectory gt, est;
+  const double deg[] = {5.0, 5.01, 5.0, 4.99};
+  const double m[] = {0.3, 0.3, 0.301, 0.299};
+  for (int i = 0; i < 4; ++i) {
+    const Rigid3 G = pose(0.5 * i, -0.2, 0.1, 17.0 * i);
+    gt.push_back({i * 200'000'000LL, G});
+    est.push_back({i * 200'000'000LL, shifted(G, deg[i], m[i])});
+  }
+  const auto ev = evaluateTrajectory(est, gt);
+  EXPECT_NEAR(ev.frames[0].rotation_deg, 5.0, 1e-9);
+  EXPECT_NEAR(ev.frames[0].position_m, 0.3, 1e-12);
+  EXPECT_TRUE(ev.frames[0].success);
+  EXPECT_FALSE(ev.frames[1].success);
+  EXPECT_FALSE(ev.frames[2].success);
+  EXPECT_TRUE(ev.frames[3].success);
+  EXPECT_NEAR(ev.success_rate, 0.5, 1e-12);
+  EXPECT_NEAR(ev.are_deg.max, 5.01, 1e-9);
+  EXPECT_NEAR(ev.ape_m.median, 0.3, 1e-12);
+}
+
+// Estimates without a ground-truth frame are counted but not evaluated; a ground-truth frame
+// without an estimate is a failure. Ground truth in TUM seconds, estimate in nanoseconds.
+TEST(TrajectoryMetrics, UnmatchedFramesOnBothSides) {
+  test::TempDir tmp;
+  std::ofstream(tmp / "gt.txt") << "# TUM seconds\n"
+                                   "100.0 0 0 0 0 0 0 1\n"
+                                   "100.2 1 0 0 0 0 0 1\n"
+                                   "100.4 2 0 0 0 0 0 1\n";
+  std::ofstream(tmp / "est.txt") << "100000000000 0 0 0.25 0 0 0 1\n"
+                                    "100400000000 2 0 0 0 0 0 1\n"
+                                    "100600000000 3 0 0 0 0 0 1\n";  // no ground truth
+  const auto ev =
+      evaluateTrajectory(readTrajectory(tmp / "est.txt"), readTrajectory(tmp / "gt.txt"));
+  EXPECT_EQ(ev.groundtruth_frames, 3);
+  EXPECT_EQ(ev.estimated_frames, 3);
+  EXPECT_EQ(ev.associated, 2);
+  EXPECT_EQ(ev.missing, 1);
+  EXPECT_FALSE(ev.frames[1].estimated);
+  EXPECT_EQ(ev.frames[1].timestamp_ns, 100'200'000'000LL);
+  EXPECT_NEAR(ev.ape_m.max, 0.25, 1e-12);
+  EXPECT_NEAR(ev.ape_m.rmse, std::sqrt(0.25 * 0.25 / 2), 1e-12);
+  EXPECT_NEAR(ev.success_rate, 2.0 / 3.0, 1e-12);
+  EXPECT_NE(ev.framesCsv().find("100200000000,0,nan,nan,0"), std::string::npos) << ev.framesCsv();
+}
+
 TEST(TrajectoryMetrics, BadInput) {
   EXPECT_THROW(evaluateTrajectory({}, {}), InputError);
   Trajectory gt = {{1, pose(0, 0, 0)}};

@@ -1,0 +1,418 @@
+#include "semloc/pipeline/relpose_experiment.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "semloc/evaluation/error_stats.h"
+#include "semloc/evaluation/run_tables.h"
+#include "semloc/io/dataset.h"
+#include "semloc/io/image.h"
+#include "semloc/synth/synth_options.h"
+#include "semloc/util/atomic_file.h"
+#include "semloc/util/error.h"
+
+namespace semloc {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+nlohmann::json numberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
+
+// Evenly spaced indices into n frames (first and last kept); all when max_frames is 0 or >= n.
+std::vector<size_t> pickFrames(size_t n, int max_frames) {
+  std::vector<size_t> out;
+  if (max_frames <= 0 || static_cast<size_t>(max_frames) >= n) {
+    for (size_t i = 0; i < n; ++i) out.push_back(i);
+    return out;
+  }
+  if (max_frames == 1) return {0};
+  for (int i = 0; i < max_frames; ++i)
+    out.push_back(static_cast<size_t>(
+        std::llround(static_cast<double>(i) * static_cast<double>(n - 1) / (max_frames - 1))));
+  return out;
+}
+
+RelposeModeStats computeStats(const std::string& sequence, const std::string& mode,
+                              const std::vector<const RelposeExperimentPair*>& pairs) {
+  RelposeModeStats s;
+  s.sequence = sequence;
+  s.mode = mode;
+  std::vector<double> head, rot, rot_only, ratio, matches, inliers;
+  for (const auto* p : pairs) {
+    ++s.pairs;
+    ratio.push_back(p->eval.correct_ratio);
+    matches.push_back(p->matches);
+    inliers.push_back(p->inliers);
+    s.estimated += p->eval.estimated;
+    s.accurate += p->eval.accurate;
+    if (p->eval.rotation_only) {
+      ++s.rotation_only_pairs;
+      if (p->eval.estimated) {
+        ++s.rotation_only_estimated;
+        rot_only.push_back(p->eval.rotation_deg);
+      }
+    } else {
+      ++s.translation_pairs;
+      if (p->eval.estimated) {
+        ++s.translation_estimated;
+        head.push_back(p->eval.heading_deg);
+        rot.push_back(p->eval.rotation_deg);
+      }
+    }
+  }
+  auto meanOr = [](const std::vector<double>& v) {
+    return v.empty() ? kNaN : ErrorStats::of(v).mean;
+  };
+  auto medianOr = [](const std::vector<double>& v) {
+    return v.empty() ? kNaN : ErrorStats::of(v).median;
+  };
+  s.estimated_rate = s.pairs ? static_cast<double>(s.estimated) / s.pairs : 0.0;
+  s.accurate_rate = s.pairs ? static_cast<double>(s.accurate) / s.pairs : 0.0;
+  s.mean_heading_deg = meanOr(head);
+  s.mean_rotation_deg = meanOr(rot);
+  s.median_heading_deg = medianOr(head);
+  s.median_rotation_deg = medianOr(rot);
+  s.mean_correct_ratio = ratio.empty() ? 0.0 : ErrorStats::of(ratio).mean;
+  s.mean_matches = matches.empty() ? 0.0 : ErrorStats::of(matches).mean;
+  s.mean_inliers = inliers.empty() ? 0.0 : ErrorStats::of(inliers).mean;
+  s.rotation_only_mean_rotation_deg = meanOr(rot_only);
+  return s;
+}
+
+std::vector<Detection> detectionsOf(const SequenceData& seq, const std::string& key,
+                                    cv::Size size) {
+  if (!seq.detections) return {};
+  return clipDetections(seq.detections->find(key), size, key);
+}
+
+}  // namespace
+
+void RelposeExperimentOptions::Check() const {
+  require(!modes.empty(), "relpose experiment: no modes");
+  require(max_frames >= 0, "relpose experiment: max_frames must be >= 0 (0 = every frame)");
+  require(threads >= 0, "relpose experiment: threads must be >= 0 (0 = all cores)");
+  TwoViewOptions o = two_view;
+  o.extractor = {};
+  o.Check();
+}
+
+nlohmann::json RelposeModeStats::toJson() const {
+  return {{"sequence", sequence},
+          {"mode", mode},
+          {"pairs", pairs},
+          {"estimated", estimated},
+          {"accurate", accurate},
+          {"estimated_rate", estimated_rate},
+          {"accurate_rate", accurate_rate},
+          {"translation_pairs", translation_pairs},
+          {"translation_estimated", translation_estimated},
+          {"mean_heading_deg", numberOrNull(mean_heading_deg)},
+          {"mean_rotation_deg", numberOrNull(mean_rotation_deg)},
+          {"median_heading_deg", numberOrNull(median_heading_deg)},
+          {"median_rotation_deg", numberOrNull(median_rotation_deg)},
+          {"mean_correct_ratio", mean_correct_ratio},
+          {"mean_matches", mean_matches},
+          {"mean_inliers", mean_inliers},
+          {"rotation_only_pairs", rotation_only_pairs},
+          {"rotation_only_estimated", rotation_only_estimated},
+          {"rotation_only_mean_rotation_deg", numberOrNull(rotation_only_mean_rotation_deg)}};
+}
+
+const RelposeModeStats* RelposeExperiment::find(const std::string& sequence,
+                                                const std::string& mode) const {
+  for (const auto& s : stats)
+    if (s.sequence == sequence && s.mode == mode) return &s;
+  return nullptr;
+}
+
+RelposeExperiment runRelposeExperiment(const SparseMap& map, const fs::path& dataset_dir,
+                                       const RelposeExperimentOptions& options,
+                                       const RelposeProgress& progress) {
+  options.Check();
+  const auto t_start = std::chrono::steady_clock::now();
+  if (map.frames.empty() || map.vocabulary.empty())
+    throw InputError("relpose experiment: the map has no frames or no vocabulary");
+  if (!fs::is_directory(dataset_dir))
+    throw InputError(dataset_dir.string() + ": dataset folder not found");
+  bool semantic = false;
+  for (auto m : options.modes) semantic = semantic || m != TwoViewMode::kBaseline;
+
+  RelposeExperiment ex;
+  ex.dataset_dir = dataset_dir.string();
+  for (auto m : options.modes) ex.modes.push_back(twoViewModeName(m));
+
+  // The map survey: images, detections and true poses of the map frames, by key.
+  const fs::path survey_dir = dataset_dir / kMapSequenceName;
+  const SequenceData survey = readSequence(survey_dir, {.require_groundtruth = true});
+  if (semantic && !survey.detections)
+    throw InputError((survey_dir / "detections.json").string() +
+                     ": not found (modes pre/post need detections)");
+  std::map<std::string, size_t> survey_index;
+  for (size_t i = 0; i < survey.frames.size(); ++i) survey_index[survey.frames[i].key] = i;
+  std::vector<size_t> survey_of_frame(map.frames.size());
+  for (size_t f = 0; f < map.frames.size(); ++f) {
+    const auto it = survey_index.find(map.frames[f].name);
+    if (it == survey_index.end())
+      throw InputError((survey_dir / "gray.txt").string() + ": map frame '" + map.frames[f].name +
+                       "' is not in the survey");
+    if (!survey.frames[it->second].T_world_cam)
+      throw InputError((survey_dir / "groundtruth.txt").string() + ": no pose for map frame '" +
+                       map.frames[f].name + "'");
+    survey_of_frame[f] = it->second;
+  }
+
+  // The query sequences.
+  std::vector<std::string> names = options.sequences;
+  if (names.empty()) {
+    for (const auto& d : listSequences(dataset_dir))
+      if (d.filename() != kMapSequenceName) names.push_back(d.filename().string());
+    names = orderNames(names, synthSequenceNames());
+  }
+  if (names.empty()) throw InputError(dataset_dir.string() + ": no query sequences");
+  std::vector<SequenceData> seqs;
+  for (const auto& n : names) {
+    if (!fs::is_directory(dataset_dir / n))
+      throw InputError((dataset_dir / n).string() + ": sequence folder not found");
+    seqs.push_back(readSequence(dataset_dir / n, {.require_groundtruth = true}));
+    const SequenceData& s = seqs.back();
+    if (!s.camera) throw InputError(s.dir.string() + ": no calibration for gray/");
+    if (semantic && !s.detections)
+      throw InputError((s.dir / "detections.json").string() +
+                       ": not found (modes pre/post need detections)");
+    for (const auto& f : s.frames)
+      if (!f.T_world_cam)
+        throw InputError((s.dir / "groundtruth.txt").string() + ": no pose for timestamp " +
+                         std::to_string(f.timestamp_ns));
+  }
+  ex.sequences = names;
+
+  struct Job {
+    size_t seq, frame;
+  };
+  std::vector<Job> jobs;
+  for (size_t s = 0; s < seqs.size(); ++s)
+    for (size_t f : pickFrames(seqs[s].frames.size(), options.max_frames)) jobs.push_back({s, f});
+  const size_t n_modes = options.modes.size();
+  ex.pairs.resize(jobs.size() * n_modes);
+  std::vector<double> ms_retrieval(jobs.size(), 0);
+
+  std::atomic<size_t> done{0};
+  std::mutex progress_mutex;
+  auto one = [&](size_t j) {
+    const SequenceData& seq = seqs[jobs[j].seq];
+    const SequenceFrame& qf = seq.frames[jobs[j].frame];
+    auto t0 = std::chrono::steady_clock::now();
+    TwoViewImage query;
+    query.gray = loadGray(qf.image);
+    query.camera = *seq.camera;
+    query.detections = detectionsOf(seq, qf.key, query.gray.size());
+    const Features qfeat = createExtractor(map.extractor)->extract(query.gray, cv::Mat());
+    const auto hits = qfeat.descriptors.empty() ? std::vector<RetrievalResult>{}
+                                                : map.queryFrames(qfeat.descriptors, 1);
+    ms_retrieval[j] = msSince(t0);
+
+    for (size_t m = 0; m < n_modes; ++m) {
+      RelposeExperimentPair& p = ex.pairs[j * n_modes + m];
+      p.sequence = seq.name;
+      p.mode = ex.modes[m];
+      p.query = qf.key;
+    }
+    if (!hits.empty()) {
+      const int f = hits.front().frame;
+      const SequenceFrame& sf = survey.frames[survey_of_frame.at(static_cast<size_t>(f))];
+      TwoViewImage ref;
+      ref.gray = loadGray(sf.image);
+      if (ref.gray.cols != map.camera.width || ref.gray.rows != map.camera.height)
+        throw InputError(sf.image.string() + ": image size differs from the map's camera");
+      ref.camera = map.camera;
+      ref.detections = detectionsOf(survey, sf.key, ref.gray.size());
+      const Rigid3 T_ref_query = relativePose(*qf.T_world_cam, *sf.T_world_cam);
+      for (size_t m = 0; m < n_modes; ++m) {
+        RelposeExperimentPair& p = ex.pairs[j * n_modes + m];
+        p.map_frame = map.frames[f].name;
+        p.map_frame_index = f;
+        p.retrieval_score = hits.front().score;
+        p.baseline_m = T_ref_query.translation().norm();
+        TwoViewOptions o = options.two_view;
+        o.mode = options.modes[m];
+        o.extractor = map.extractor;
+        const TwoViewResult r = runTwoView(query, ref, map.classes, o);
+        p.keypoints_query = static_cast<int>(r.features0.size());
+        p.keypoints_map = static_cast<int>(r.features1.size());
+        p.matches = static_cast<int>(r.matches.size());
+        p.inliers = r.pose.num_inliers;
+        p.pose_rotation_only = r.pose.success && r.pose.rotation_only;
+        p.eval = evaluateTwoView(r, ref.camera, T_ref_query, o);
+        p.ms_features = r.ms_features;
+        p.ms_matching = r.ms_matching;
+        p.ms_pose = r.ms_pose;
+      }
+    }
+    const size_t d = ++done;
+    if (progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      progress(d, jobs.size());
+    }
+  };
+  if (options.threads == 1) {
+    for (size_t j = 0; j < jobs.size(); ++j) one(j);
+  } else {
+    tbb::task_arena arena(options.threads == 0 ? tbb::task_arena::automatic : options.threads);
+    arena.execute([&] { tbb::parallel_for(size_t{0}, jobs.size(), [&](size_t j) { one(j); }); });
+  }
+
+  // Statistics per sequence and mode, then pooled.
+  for (const auto& name : ex.sequences)
+    for (const auto& mode : ex.modes) {
+      std::vector<const RelposeExperimentPair*> sel;
+      for (const auto& p : ex.pairs)
+        if (p.sequence == name && p.mode == mode) sel.push_back(&p);
+      ex.stats.push_back(computeStats(name, mode, sel));
+    }
+  for (const auto& mode : ex.modes) {
+    std::vector<const RelposeExperimentPair*> sel;
+    for (const auto& p : ex.pairs)
+      if (p.mode == mode) sel.push_back(&p);
+    ex.stats.push_back(computeStats("all", mode, sel));
+  }
+
+  ex.settings = {{"extractor", map.extractor.toJson()},
+                 {"static_only", options.two_view.static_only},
+                 {"matcher_ratio", options.two_view.matcher.ratio},
+                 {"epipolar_threshold", options.two_view.correct.epipolar_threshold},
+                 {"rotation_only_baseline_m", options.two_view.correct.rotation_only_baseline},
+                 {"accurate_rotation_deg", options.two_view.accurate_rotation_deg},
+                 {"accurate_heading_deg", options.two_view.accurate_heading_deg},
+                 {"max_frames", options.max_frames},
+                 {"query_frames", jobs.size()},
+                 {"map_frames", map.frames.size()}};
+  ex.threads = options.threads;
+  ex.mean_ms_retrieval = ms_retrieval.empty() ? 0.0 : ErrorStats::of(ms_retrieval).mean;
+  std::vector<double> per_pair;
+  for (const auto& p : ex.pairs)
+    if (p.map_frame_index >= 0) per_pair.push_back(p.ms_features + p.ms_matching + p.ms_pose);
+  ex.mean_ms_pair = per_pair.empty() ? 0.0 : ErrorStats::of(per_pair).mean;
+  ex.wall_seconds = msSince(t_start) / 1000.0;
+  return ex;
+}
+
+std::vector<Table> RelposeExperiment::tables() const {
+  std::vector<std::string> rows = sequences;
+  rows.push_back("all");
+  auto build = [&](const std::string& title,
+                   const std::vector<std::pair<std::string, double RelposeModeStats::*>>& groups,
+                   const std::vector<bool>& lower_is_better) {
+    Table t;
+    t.title = title;
+    for (const auto& [g, field] : groups)
+      for (const auto& m : modes) {
+        t.groups.push_back(g);
+        t.columns.push_back(m);
+      }
+    for (const auto& r : rows) {
+      std::vector<double> v;
+      for (const auto& [g, field] : groups)
+        for (const auto& m : modes) {
+          const RelposeModeStats* s = find(r, m);
+          v.push_back(s ? s->*field : kNaN);
+        }
+      t.addRow(r, v);
+    }
+    for (size_t g = 0; g < groups.size(); ++g) t.markBest(groups[g].first, lower_is_better[g]);
+    return t;
+  };
+  std::vector<Table> out;
+  out.push_back(build("Relative pose error (deg)",
+                      {{"error t (deg)", &RelposeModeStats::mean_heading_deg},
+                       {"error R (deg)", &RelposeModeStats::mean_rotation_deg}},
+                      {true, true}));
+  out.push_back(build("Correct matches and success",
+                      {{"avg correct match ratio", &RelposeModeStats::mean_correct_ratio},
+                       {"success rate", &RelposeModeStats::estimated_rate}},
+                      {false, false}));
+  Table acc =
+      build("Accuracy and rotation-only pairs",
+            {{"accurate rate", &RelposeModeStats::accurate_rate},
+             {"rotation-only error R (deg)", &RelposeModeStats::rotation_only_mean_rotation_deg}},
+            {false, true});
+  // The rotation-only pair count does not depend on the mode: one column.
+  acc.groups.push_back("rotation-only");
+  acc.columns.push_back("pairs");
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const RelposeModeStats* s = modes.empty() ? nullptr : find(rows[r], modes.front());
+    const double v = s ? s->rotation_only_pairs : kNaN;
+    acc.cells[r].push_back({formatNumber(v), v, false});
+  }
+  out.push_back(acc);
+  return out;
+}
+
+nlohmann::json RelposeExperiment::toJson() const {
+  nlohmann::json st = nlohmann::json::array(), tj = nlohmann::json::array();
+  for (const auto& s : stats) st.push_back(s.toJson());
+  for (const auto& t : tables()) tj.push_back(t.toJson());
+  return {{"dataset_dir", dataset_dir},
+          {"sequences", sequences},
+          {"modes", modes},
+          {"settings", settings},
+          {"pairs", pairs.size()},
+          {"stats", st},
+          {"timing",
+           {{"threads", threads},
+            {"wall_seconds", wall_seconds},
+            {"mean_ms_retrieval_per_query", mean_ms_retrieval},
+            {"mean_ms_per_pair", mean_ms_pair}}},
+          {"tables", tj}};
+}
+
+std::string RelposeExperiment::toMarkdown() const { return tablesToMarkdown(tables()); }
+std::string RelposeExperiment::toCsv() const { return tablesToLongCsv(tables()); }
+
+std::string RelposeExperiment::pairsCsv() const {
+  std::ostringstream o;
+  o.precision(9);
+  o << "sequence,query,map_frame,retrieval_score,mode,baseline_m,keypoints_query,keypoints_map,"
+       "matches,inliers,estimated,rotation_only,pose_rotation_only,rotation_error_deg,"
+       "heading_error_deg,correct,correct_ratio,accurate\n";
+  for (const auto& p : pairs) {
+    o << p.sequence << ',' << p.query << ',' << p.map_frame << ',' << p.retrieval_score << ','
+      << p.mode << ',' << p.baseline_m << ',' << p.keypoints_query << ',' << p.keypoints_map << ','
+      << p.matches << ',' << p.inliers << ',' << int(p.eval.estimated) << ','
+      << int(p.eval.rotation_only) << ',' << int(p.pose_rotation_only) << ',';
+    if (p.eval.estimated)
+      o << p.eval.rotation_deg << ',' << p.eval.heading_deg;
+    else
+      o << ',';
+    o << ',' << p.eval.num_correct << ',' << p.eval.correct_ratio << ',' << int(p.eval.accurate)
+      << '\n';
+  }
+  return o.str();
+}
+
+void writeRelposeTables(const RelposeExperiment& experiment, const fs::path& dir) {
+  fs::create_directories(dir);
+  writeFileAtomic(dir / "relpose.md", experiment.toMarkdown());
+  writeFileAtomic(dir / "relpose.csv", experiment.toCsv());
+  writeFileAtomic(dir / "relpose.json", experiment.toJson().dump(2) + "\n");
+  writeFileAtomic(dir / "relpose_pairs.csv", experiment.pairsCsv());
+}
+
+}  // namespace semloc

@@ -1,0 +1,168 @@
+// The relative-pose experiment on a tiny synthetic dataset (td_yaw, 4 frames, no changes) and a
+// map of a 12-frame survey. The dataset and the map are made once per test binary run.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "semloc/map/map_builder.h"
+#include "semloc/map/sparse_map.h"
+#include "semloc/pipeline/relpose_experiment.h"
+#include "semloc/synth/generator.h"
+#include "semloc/util/atomic_file.h"
+#include "semloc/util/error.h"
+#include "support/cli.h"
+#include "support/test_paths.h"
+
+namespace semloc {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kQueryFrames = 4;
+
+struct RelposeFixture {
+  fs::path dir, map_path;
+  SparseMap map;
+
+  RelposeFixture() {
+    dir = fs::temp_directory_path() / ("semloc_relpose_fixture_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    // As `semloc synth --changes none --sequences td_yaw --frames 4 --map-frames 12
+    // --stats-frames 0`.
+    SynthOptions o;
+    o.sequences = {"td_yaw"};
+    o.frames = kQueryFrames;
+    o.map_frames = 12;
+    o.changes = ChangeLevel::kNone;
+    o.stats_frames = 0;
+    o.threads = 2;
+    o.texture_dir = test::haveShared() ? test::issReal("").string() : "";
+    generateSynthDataset(o, dir / "data");
+    SequenceSource src;  // as `semloc map build DATA/map_survey -o MAP`
+    src.dir = dir / "data" / kMapSequenceName;
+    map = buildMap(loadMapSequence(src), MapBuildOptions{}).map;
+    map_path = dir / "full.map";
+    saveMap(map_path, map);
+  }
+  ~RelposeFixture() {
+    if (!std::getenv("SEMLOC_KEEP_TEST_DIRS")) fs::remove_all(dir);
+  }
+};
+
+RelposeFixture& fixture() {
+  static RelposeFixture f;
+  return f;
+}
+
+RelposeExperiment run(int threads) {
+  RelposeExperimentOptions o;
+  o.threads = threads;
+  return runRelposeExperiment(fixture().map, fixture().dir / "data", o);
+}
+
+TEST(RelposeExperiment, BaselineEstimatesAccurately) {
+  const RelposeExperiment ex = run(2);
+  EXPECT_EQ(ex.sequences, (std::vector<std::string>{"td_yaw"}));
+  EXPECT_EQ(ex.modes, (std::vector<std::string>{"baseline", "pre", "post"}));
+  ASSERT_EQ(ex.pairs.size(), 3u * kQueryFrames);
+  for (const auto& p : ex.pairs) {
+    EXPECT_FALSE(p.map_frame.empty()) << p.query;
+    EXPECT_GT(p.retrieval_score, 0) << p.query;
+    EXPECT_GT(p.baseline_m, 0) << p.query;
+  }
+  const RelposeModeStats* b = ex.find("td_yaw", "baseline");
+  ASSERT_NE(b, nullptr);
+  EXPECT_EQ(b->pairs, kQueryFrames);
+  EXPECT_GE(b->estimated_rate, 0.75);
+  EXPECT_LT(b->mean_rotation_deg, 3.0);
+  EXPECT_GT(b->mean_correct_ratio, 0.5);
+  // The pooled row equals the only sequence's.
+  const RelposeModeStats* all = ex.find("all", "baseline");
+  ASSERT_NE(all, nullptr);
+  EXPECT_EQ(all->pairs, b->pairs);
+  EXPECT_EQ(all->mean_rotation_deg, b->mean_rotation_deg);
+
+  const auto tables = ex.tables();
+  ASSERT_EQ(tables.size(), 3u);
+  EXPECT_EQ(tables[0].row_names, (std::vector<std::string>{"td_yaw", "all"}));
+  EXPECT_EQ(tables[0].columnLabel(0), "error t (deg): baseline");
+  EXPECT_EQ(tables[0].columnLabel(5), "error R (deg): post");
+  EXPECT_EQ(tables[0].cells[0][3].value, b->mean_rotation_deg);
+  EXPECT_EQ(tables[1].cells[0][3].value, b->estimated_rate);
+  EXPECT_EQ(tables[1].cells[0][0].value, b->mean_correct_ratio);
+  EXPECT_EQ(tables[2].columns.back(), "pairs");
+  EXPECT_EQ(tables[2].cells[0].back().value, b->rotation_only_pairs);
+  // Best marks: within each group of three, the best is marked (ties: all equal ones).
+  for (const Table& t : tables)
+    for (size_t g = 0; g + 3 <= 6; g += 3) {
+      int marked = 0, finite = 0;
+      for (size_t c = g; c < g + 3; ++c) {
+        marked += t.cells[0][c].best;
+        finite += std::isfinite(t.cells[0][c].value);
+      }
+      if (finite >= 2) {
+        EXPECT_GE(marked, 1) << t.title << " group " << g / 3;
+      }
+    }
+}
+
+TEST(RelposeExperiment, ResultsDoNotDependOnTheThreadCount) {
+  const RelposeExperiment a = run(1), b = run(3);
+  EXPECT_EQ(a.pairsCsv(), b.pairsCsv());
+  EXPECT_EQ(a.toCsv(), b.toCsv());
+  EXPECT_EQ(a.toMarkdown(), b.toMarkdown());
+}
+
+TEST(RelposeExperiment, FilesAndBadInput) {
+  test::TempDir tmp;
+  RelposeExperimentOptions o;
+  o.modes = {TwoViewMode::kBaseline};
+  o.max_frames = 2;
+  const RelposeExperiment ex = runRelposeExperiment(fixture().map, fixture().dir / "data", o);
+  EXPECT_EQ(ex.pairs.size(), 2u);
+  EXPECT_EQ(ex.pairs.front().query, "gray/" + fs::path(ex.pairs.front().query).filename().string());
+  writeRelposeTables(ex, tmp / "out");
+  for (const char* f : {"relpose.md", "relpose.csv", "relpose.json", "relpose_pairs.csv"})
+    EXPECT_TRUE(fs::exists(tmp / "out" / f)) << f;
+  const auto j = nlohmann::json::parse(readFile(tmp / "out" / "relpose.json"));
+  EXPECT_EQ(j["stats"].size(), 2u);  // td_yaw and all, one mode
+  EXPECT_EQ(j["tables"].size(), 3u);
+  EXPECT_GT(j["timing"]["mean_ms_per_pair"].get<double>(), 0);
+  const std::string pairs = readFile(tmp / "out" / "relpose_pairs.csv");
+  EXPECT_EQ(pairs.rfind("sequence,query,map_frame,retrieval_score,mode,", 0), 0u) << pairs;
+  EXPECT_EQ(std::count(pairs.begin(), pairs.end(), '\n'), 3);
+
+  o.sequences = {"td_nothere"};
+  EXPECT_THROW(runRelposeExperiment(fixture().map, fixture().dir / "data", o), InputError);
+  o.sequences = {};
+  o.max_frames = -1;
+  EXPECT_THROW(runRelposeExperiment(fixture().map, fixture().dir / "data", o), OptionError);
+}
+
+TEST(RelposeExperiment, CommandLine) {
+  test::TempDir tmp;
+  const auto& f = fixture();
+  const auto r = test::runCli("eval --relpose --map " + f.map_path.string() + " --dataset " +
+                              (f.dir / "data").string() + " --sequences td_yaw --max-frames 2 " +
+                              "--threads 2 --out " + (tmp / "res").string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("**Relative pose error (deg)**"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("| td_yaw |"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(tmp / "res" / "relpose_pairs.csv"));
+  // Exactly one form.
+  const auto both = test::runCli("eval --relpose --runs " + tmp.path().string() + " --dataset " +
+                                 (f.dir / "data").string());
+  EXPECT_EQ(both.code, 2);
+  EXPECT_NE(both.output.find("exactly one of"), std::string::npos) << both.output;
+  const auto no_map = test::runCli("eval --relpose --dataset " + (f.dir / "data").string());
+  EXPECT_EQ(no_map.code, 2);
+  EXPECT_NE(no_map.output.find("--relpose needs --map and --dataset"), std::string::npos)
+      << no_map.output;
+}
+
+}  // namespace
+}  // namespace semloc
