@@ -1,5 +1,5 @@
 // The relative-pose experiment on a tiny synthetic dataset (td_yaw, 4 frames, no changes) and a
-// map of a 12-frame survey. The dataset and the map are made once per test binary run.
+// map of the survey frames (of 40) near them, made once per test binary run.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "semloc/io/dataset.h"
 #include "semloc/map/map_builder.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/pipeline/relpose_experiment.h"
@@ -23,6 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr int kQueryFrames = 4;
+constexpr int kSurveyFrames = 40;
 
 struct RelposeFixture {
   fs::path dir, map_path;
@@ -31,20 +33,36 @@ struct RelposeFixture {
   RelposeFixture() {
     dir = fs::temp_directory_path() / ("semloc_relpose_fixture_" + std::to_string(::getpid()));
     fs::remove_all(dir);
-    // As `semloc synth --changes none --sequences td_yaw --frames 4 --map-frames 12
+    // As `semloc synth --changes none --sequences td_yaw --frames 4 --map-frames 40
     // --stats-frames 0`.
     SynthOptions o;
     o.sequences = {"td_yaw"};
     o.frames = kQueryFrames;
-    o.map_frames = 12;
+    o.map_frames = kSurveyFrames;
     o.changes = ChangeLevel::kNone;
     o.stats_frames = 0;
     o.threads = 2;
     o.texture_dir = test::haveShared() ? test::issReal("").string() : "";
     generateSynthDataset(o, dir / "data");
-    SequenceSource src;  // as `semloc map build DATA/map_survey -o MAP`
+    // The map (as `semloc map build DATA/map_survey`), of the survey frames near the queries and
+    // looking the same way: a small, fast map that covers them.
+    SequenceSource src;
     src.dir = dir / "data" / kMapSequenceName;
-    map = buildMap(loadMapSequence(src), MapBuildOptions{}).map;
+    MapSequence seq = loadMapSequence(src);
+    const SequenceData query = readSequence(dir / "data" / "td_yaw", {.require_groundtruth = true});
+    std::vector<SequenceImage> kept;
+    for (const auto& im : seq.images) {
+      bool near = false;
+      for (const auto& q : query.frames) {
+        const Rigid3& Tq = *q.T_world_cam;
+        const double d = (Tq.translation() - im.T_world_cam.translation()).norm();
+        const double axis = angleBetweenDeg(Tq.linear().col(2), im.T_world_cam.linear().col(2));
+        near = near || (d < 1.5 && axis < 50);
+      }
+      if (near) kept.push_back(im);
+    }
+    seq.images = kept;
+    map = buildMap(seq, MapBuildOptions{}).map;
     map_path = dir / "full.map";
     saveMap(map_path, map);
   }
