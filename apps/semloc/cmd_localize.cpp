@@ -17,6 +17,7 @@ struct LocalizeArgs {
   int threads = 1, candidates = 20, early_break = 100, min_inliers = 10, fallback_inliers = 20;
   int ransac_iterations = 1000;
   double ratio = 0.7, inlier_px = 3.0, neighbourhood_m = 1.0, neighbourhood_deg = 40;
+  double fallback_agreement = 0.5;
   bool essential = false, no_refine = false, force = false;
   uint64_t seed = 0;
 };
@@ -35,6 +36,7 @@ void runLocalize(const LocalizeArgs& a) {
   o.ransac.refine = !a.no_refine;
   o.min_inliers = a.min_inliers;
   o.fallback_inliers = a.fallback_inliers;
+  o.fallback_agreement = a.fallback_agreement;
   o.seed = a.seed;
   o.matcher.seed = a.seed;
   o.force_extractor = a.force;
@@ -108,6 +110,10 @@ void registerLocalize(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--fallback-inliers", a->fallback_inliers,
                   "semantic-fallback: accept the semantic pose at this many inliers")
+      ->capture_default_str();
+  cmd->add_option("--fallback-agreement", a->fallback_agreement,
+                  "semantic-fallback: a semantic pose with enough inliers stands when it explains "
+                  "this share of the union pose's support (0 = off)")
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "Seed of every random choice")->capture_default_str();
   cmd->add_flag("--force", a->force, "Allow extractor settings other than the map's");

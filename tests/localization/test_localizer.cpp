@@ -191,6 +191,47 @@ TEST(Localization, LibraryApiSingleImageAndBadInput) {
   EXPECT_EQ(none.keypoints, 0);
 }
 
+TEST(Localization, KeepMatchesFillsThePictureFieldsOnlyWhenAsked) {
+  const auto& f = fixture();
+  const SequenceFrame& q = f.query.frames[kQueryFrames / 2];
+  const cv::Mat gray = loadGray(q.image);
+  const std::vector<Detection> dets = f.detections->find(q.key);
+  for (LocalizationMode mode : {LocalizationMode::kBaseline, LocalizationMode::kSemanticFallback}) {
+    SCOPED_TRACE(localizationModeName(mode));
+    LocalizerOptions o;
+    o.mode = mode;
+    const LocalizationResult plain = Localizer(f.map, o).localize(gray, dets);
+    EXPECT_TRUE(plain.query_keypoints.empty());
+    EXPECT_EQ(plain.best_frame, -1);
+    EXPECT_TRUE(plain.frame_matches.empty());
+    o.keep_matches = true;
+    const LocalizationResult r = Localizer(f.map, o).localize(gray, dets);
+    // The same result otherwise.
+    EXPECT_EQ(r.inliers, plain.inliers);
+    EXPECT_TRUE(r.T_world_cam.isApprox(plain.T_world_cam, 0));
+    ASSERT_TRUE(r.success);
+    ASSERT_EQ(static_cast<int>(r.query_keypoints.size()), r.keypoints);
+    ASSERT_GE(r.best_frame, 0);
+    ASSERT_LT(r.best_frame, static_cast<int>(f.map.frames.size()));
+    const MapFrame& mf = f.map.frames[r.best_frame];
+    // The best frame sees the same place: its camera is near the query's.
+    EXPECT_LT((mf.T_world_cam.translation() - q.T_world_cam->translation()).norm(), 1.5);
+    int inliers = 0, last_query = -1;
+    for (const FrameMatch& m : r.frame_matches) {
+      ASSERT_GE(m.query, 0);
+      ASSERT_LT(m.query, r.keypoints);
+      ASSERT_GE(m.map_keypoint, 0);
+      ASSERT_LT(m.map_keypoint, static_cast<int>(mf.size()));
+      EXPECT_GE(mf.landmark[m.map_keypoint], 0);
+      EXPECT_GE(m.query, last_query);
+      last_query = m.query;
+      inliers += m.inlier;
+    }
+    EXPECT_GE(inliers, 10);
+    EXPECT_LE(inliers, static_cast<int>(r.frame_matches.size()));
+  }
+}
+
 using test::CliResult;
 using test::runCli;
 

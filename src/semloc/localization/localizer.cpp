@@ -129,6 +129,8 @@ void LocalizerOptions::Check() const {
   ransac.Check();
   require(min_inliers >= 4, "localizer: min_inliers must be >= 4 (P3P needs four points)");
   require(fallback_inliers >= min_inliers, "localizer: fallback_inliers must be >= min_inliers");
+  require(fallback_agreement >= 0 && fallback_agreement <= 1,
+          "localizer: fallback_agreement must be in [0, 1] (0 = off)");
 }
 
 nlohmann::json LocalizerOptions::toJson() const {
@@ -149,6 +151,7 @@ nlohmann::json LocalizerOptions::toJson() const {
           {"cauchy_px", ransac.cauchy_px},
           {"min_inliers", min_inliers},
           {"fallback_inliers", fallback_inliers},
+          {"fallback_agreement", fallback_agreement},
           {"seed", seed}};
 }
 
@@ -215,6 +218,7 @@ LocalizationResult Localizer::localize(const cv::Mat& gray,
   if (mask.empty() || cv::countNonZero(mask) > 0) feats = impl_->extractor->extract(gray, mask);
   const std::vector<LabelSet> labels = labelKeypoints(feats.keypoints, detections);
   r.keypoints = static_cast<int>(feats.size());
+  if (options_.keep_matches) r.query_keypoints = feats.keypoints;
   // Query rows of the first match set, and of the fallback's additions.
   std::vector<int> primary, extra;
   for (int i = 0; i < static_cast<int>(feats.size()); ++i) {
@@ -403,8 +407,11 @@ LocalizationResult Localizer::localize(const cv::Mat& gray,
   }
   solve(corrs, r);
 
-  if (mode == LocalizationMode::kSemanticFallback && r.inliers < options_.fallback_inliers &&
-      !extra.empty()) {
+  // semantic-fallback: with fewer than T semantic inliers, add the unlabelled keypoints; with
+  // T or more, check the semantic pose against the same evidence (see the options).
+  const bool below = r.inliers < options_.fallback_inliers;
+  const bool verify = !below && options_.fallback_agreement > 0;
+  if (mode == LocalizationMode::kSemanticFallback && (below || verify) && !extra.empty()) {
     // Add matches of unlabelled keypoints (outside every box, so outside movable ones) against
     // all landmarks of the same candidates, and re-run RANSAC on the union.
     t0 = Clock::now();
@@ -418,8 +425,66 @@ LocalizationResult Localizer::localize(const cv::Mat& gray,
     aggregate(more, uni, used_l, used_q);
     r.ms.matching += msSince(t0);
     if (uni.size() > corrs.size()) {
-      solve(uni, r);
-      r.match_set = "semantic+unlabelled";
+      LocalizationResult u;
+      solve(uni, u);
+      r.ms.ransac += u.ms.ransac;
+      r.ms.refinement += u.ms.refinement;
+      bool take_union = below;
+      if (verify) {
+        // The semantic pose stands when it explains at least `fallback_agreement` of the
+        // support the union's own pose finds among the union's correspondences; otherwise
+        // it contradicts the rest of the image (look-alike objects elsewhere) and the union's
+        // pose is taken.
+        const Rigid3 T = r.T_world_cam.inverse();
+        int support = 0;
+        for (const Corr& c : uni) {
+          const cv::Point2f& p = feats.keypoints[c.query].pt;
+          support += reprojectionErrorPx(cam, T, map_.landmarks[c.landmark].position, {p.x, p.y}) <
+                     options_.ransac.inlier_px;
+        }
+        take_union = support < options_.fallback_agreement * u.inliers;
+      }
+      if (take_union) {
+        u.ms = r.ms;
+        r = std::move(u);
+        r.keypoints = static_cast<int>(feats.size());
+        r.candidates = static_cast<int>(matched.size());
+        if (options_.keep_matches) r.query_keypoints = feats.keypoints;
+        r.match_set = "semantic+unlabelled";
+        for (size_t i = 0; i < more.size(); ++i)
+          if (matched[i].frame == more[i].frame)
+            matched[i].corrs.insert(matched[i].corrs.end(), more[i].corrs.begin(),
+                                    more[i].corrs.end());
+      }
+    }
+  }
+  if (options_.keep_matches) {
+    // The candidate with the most correspondences consistent with the final pose, and all of
+    // its matches (each query keypoint once per candidate, so a map keypoint may repeat only
+    // through different query keypoints).
+    const bool posed = r.inliers >= 4;
+    const Rigid3 T_cam_world = r.T_world_cam.inverse();
+    auto isInlier = [&](const Corr& c) {
+      const cv::Point2f& p = feats.keypoints[c.query].pt;
+      return posed && reprojectionErrorPx(cam, T_cam_world, map_.landmarks[c.landmark].position,
+                                          {p.x, p.y}) < options_.ransac.inlier_px;
+    };
+    int best = -1, best_in = -1;
+    for (size_t i = 0; i < matched.size(); ++i) {
+      int in = 0;
+      for (const Corr& c : matched[i].corrs) in += isInlier(c);
+      const size_t n = matched[i].corrs.size();
+      if (n > 0 && (in > best_in || (in == best_in && n > matched[best].corrs.size()))) {
+        best = static_cast<int>(i);
+        best_in = in;
+      }
+    }
+    if (best >= 0) {
+      r.best_frame = matched[best].frame;
+      for (const Corr& c : matched[best].corrs)
+        r.frame_matches.push_back({c.query, c.map_keypoint, isInlier(c)});
+      std::stable_sort(r.frame_matches.begin(), r.frame_matches.end(),
+                       [](const FrameMatch& a, const FrameMatch& b) { return a.query < b.query; });
     }
   }
   r.ms.total = msSince(t_start);

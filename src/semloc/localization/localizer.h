@@ -43,8 +43,17 @@ struct LocalizerOptions {
   AbsolutePoseOptions ransac;     // 3 px, 1000 iterations, Cauchy refinement
   int min_inliers = 10;           // success bound
   int fallback_inliers = 20;      // semantic-fallback: accept the semantic pose at this many
-  uint64_t seed = 0;              // per-query RANSAC seed (the batch runner mixes in the frame)
-  bool force_extractor = false;   // allow extractor settings other than the map's
+  // semantic-fallback, beyond the issue: a semantic pose with >= fallback_inliers inliers is
+  // checked against the whole image: the unlabelled matches are added as below T and RANSAC
+  // runs on the union; the semantic pose stands when its inliers among the union's
+  // correspondences are >= this share of the union pose's inliers, else the union pose is taken
+  // (look-alike objects of the opposite wall give consistent wrong semantic poses). 0 = off.
+  double fallback_agreement = 0.5;
+  uint64_t seed = 0;             // per-query RANSAC seed (the batch runner mixes in the frame)
+  bool force_extractor = false;  // allow extractor settings other than the map's
+  // Fill LocalizationResult's picture fields (query keypoints, best map frame, its 2D-2D
+  // correspondences). Off by default: the hot path is unchanged.
+  bool keep_matches = false;
 
   void Check() const;  // throws OptionError
   nlohmann::json toJson() const;
@@ -53,6 +62,13 @@ struct LocalizerOptions {
 // Milliseconds per stage of one query.
 struct StageTimes {
   double features = 0, retrieval = 0, matching = 0, ransac = 0, refinement = 0, total = 0;
+};
+
+// One 2D-2D correspondence between the query and a map frame (LocalizerOptions::keep_matches).
+struct FrameMatch {
+  int query = -1;         // index into LocalizationResult::query_keypoints
+  int map_keypoint = -1;  // index into the map frame's keypoints
+  bool inlier = false;    // its landmark reprojects within the RANSAC bound under the final pose
 };
 
 struct LocalizationResult {
@@ -65,6 +81,15 @@ struct LocalizationResult {
   double rms_px = 0;
   std::string match_set = "none";  // all | semantic | semantic+unlabelled | non-movable | none
   StageTimes ms;
+
+  // Filled only with LocalizerOptions::keep_matches (for a picture of the result):
+  std::vector<cv::KeyPoint> query_keypoints;  // every keypoint extracted from the query
+  // The matched candidate frame (map frame index) with the most inliers under the final pose
+  // (ties: more matches, then retrieval order); -1 when nothing was matched.
+  int best_frame = -1;
+  // The query's matches to best_frame (every match of the candidate, before each landmark is
+  // taken once), in query keypoint order.
+  std::vector<FrameMatch> frame_matches;
 };
 
 // The relocalizer: one loaded map, read-only; localize() is const and safe to call from many
