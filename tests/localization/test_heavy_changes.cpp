@@ -1,0 +1,83 @@
+// "The benchmark bites" (issue 6): on a small synthetic scene with `--changes heavy`, the
+// baseline relocalizer is confidently wrong on some frames (inliers >= the minimum, error beyond
+// 0.3 m): the changes fool a plain relocalizer. A small dataset (iva_kibo_trans, the sequence
+// where the baseline fails most, few frames) and a small map from the survey, made once.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "semloc/io/dataset.h"
+#include "semloc/localization/sequence_localizer.h"
+#include "semloc/map/map_builder.h"
+#include "semloc/map/sparse_map.h"
+#include "semloc/synth/generator.h"
+#include "support/test_paths.h"
+
+namespace semloc {
+namespace {
+
+constexpr int kQueryFrames = 10;
+constexpr int kSurveyFrames = 80;  // fewer: too sparse a map to localize at all
+
+struct HeavyFixture {
+  std::filesystem::path dir;
+  SparseMap map;
+  SequenceData query;
+
+  HeavyFixture() {
+    dir = std::filesystem::temp_directory_path() /
+          ("semloc_heavy_fixture_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    SynthOptions o;
+    o.sequences = {"iva_kibo_trans"};
+    o.frames = kQueryFrames;
+    o.map_frames = kSurveyFrames;
+    o.changes = ChangeLevel::kHeavy;
+    o.stats_frames = 0;
+    o.threads = 2;
+    o.texture_dir = test::haveShared() ? test::issReal("").string() : "";
+    generateSynthDataset(o, dir);
+    query = readSequence(dir / "iva_kibo_trans", {.require_groundtruth = true});
+    SequenceSource src;
+    src.dir = dir / kMapSequenceName;
+    map = buildMap(loadMapSequence(src), MapBuildOptions{}).map;
+  }
+  ~HeavyFixture() {
+    if (!std::getenv("SEMLOC_KEEP_TEST_DIRS")) std::filesystem::remove_all(dir);
+  }
+};
+
+HeavyFixture& heavy() {
+  static HeavyFixture f;
+  return f;
+}
+
+LocalizationSummary runMode(LocalizationMode mode) {
+  LocalizerOptions o;
+  o.mode = mode;
+  const Localizer loc(heavy().map, o);
+  const auto& q = heavy().query;
+  return summarize(localizeSequence(loc, q, q.detections ? &*q.detections : nullptr, 2));
+}
+
+TEST(LocalizationHeavyChanges, BaselineIsConfidentlyWrongAndSemanticModesLessSo) {
+  ASSERT_TRUE(heavy().query.detections.has_value());
+  const LocalizationSummary base = runMode(LocalizationMode::kBaseline);
+  SCOPED_TRACE("baseline: " + base.toText());
+  ASSERT_EQ(base.with_groundtruth, kQueryFrames);
+  // Frames the changed scene fools: localized with inliers >= the minimum, yet > 0.3 m off
+  // (7 of 10 when written, mostly ~180 deg: the opposite wall's look-alike objects).
+  EXPECT_GE(base.confidently_wrong, 4);
+  // Every semantic mode is fooled less often (1-2 frames when written).
+  for (LocalizationMode mode : {LocalizationMode::kSemantic, LocalizationMode::kSemanticFallback,
+                                LocalizationMode::kExcludeMovable}) {
+    const LocalizationSummary s = runMode(mode);
+    SCOPED_TRACE(localizationModeName(mode) + ": " + s.toText());
+    EXPECT_LT(s.confidently_wrong, base.confidently_wrong);
+  }
+}
+
+}  // namespace
+}  // namespace semloc
