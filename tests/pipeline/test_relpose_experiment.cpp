@@ -82,8 +82,10 @@ RelposeExperiment run(int threads) {
   return runRelposeExperiment(fixture().map, fixture().dir / "data", o);
 }
 
-TEST(RelposeExperiment, BaselineEstimatesAccurately) {
-  const RelposeExperiment ex = run(2);
+// One test per fixture build (each test is its own process under ctest): accuracy, tables and
+// thread-count invariance.
+TEST(RelposeExperiment, BaselineEstimatesAccuratelyWithAnyThreadCount) {
+  const RelposeExperiment ex = run(1);
   EXPECT_EQ(ex.sequences, (std::vector<std::string>{"td_yaw"}));
   EXPECT_EQ(ex.modes, (std::vector<std::string>{"baseline", "pre", "post"}));
   ASSERT_EQ(ex.pairs.size(), 3u * kQueryFrames);
@@ -126,16 +128,14 @@ TEST(RelposeExperiment, BaselineEstimatesAccurately) {
         EXPECT_GE(marked, 1) << t.title << " group " << g / 3;
       }
     }
+
+  const RelposeExperiment three = run(3);
+  EXPECT_EQ(ex.pairsCsv(), three.pairsCsv());
+  EXPECT_EQ(ex.toCsv(), three.toCsv());
+  EXPECT_EQ(ex.toMarkdown(), three.toMarkdown());
 }
 
-TEST(RelposeExperiment, ResultsDoNotDependOnTheThreadCount) {
-  const RelposeExperiment a = run(1), b = run(3);
-  EXPECT_EQ(a.pairsCsv(), b.pairsCsv());
-  EXPECT_EQ(a.toCsv(), b.toCsv());
-  EXPECT_EQ(a.toMarkdown(), b.toMarkdown());
-}
-
-TEST(RelposeExperiment, FilesAndBadInput) {
+TEST(RelposeExperiment, FilesCommandLineAndBadInput) {
   test::TempDir tmp;
   RelposeExperimentOptions o;
   o.modes = {TwoViewMode::kBaseline};
@@ -159,10 +159,7 @@ TEST(RelposeExperiment, FilesAndBadInput) {
   o.sequences = {};
   o.max_frames = -1;
   EXPECT_THROW(runRelposeExperiment(fixture().map, fixture().dir / "data", o), OptionError);
-}
 
-TEST(RelposeExperiment, CommandLine) {
-  test::TempDir tmp;
   const auto& f = fixture();
   const auto r = test::runCli("eval --relpose --map " + f.map_path.string() + " --dataset " +
                               (f.dir / "data").string() + " --sequences td_yaw --max-frames 2 " +
