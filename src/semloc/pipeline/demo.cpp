@@ -3,12 +3,16 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <iomanip>
 #include <optional>
 #include <sstream>
 
+#include "semloc/evaluation/run_tables.h"
 #include "semloc/io/dataset.h"
 #include "semloc/localization/sequence_localizer.h"
 #include "semloc/map/sparse_map.h"
+#include "semloc/pipeline/demo_report.h"
+#include "semloc/pipeline/relpose_experiment.h"
 #include "semloc/synth/generator.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
@@ -183,22 +187,21 @@ DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
     sequences.push_back(readSequence(dataset / name));
     total_frames += sequences.back().frames.size() * o.modes.size();
   }
+  std::vector<DemoRun> records;
   size_t done = 0;
   for (const auto& mode_name : o.modes) {
-    LocalizerOptions lo;
-    lo.mode = localizationModeFromName(mode_name);
-    lo.seed = o.seed;
-    lo.matcher.seed = o.seed;
+    const LocalizerOptions lo = demoLocalizerOptions(o.seed, mode_name);
     const bool on_semantic = lo.mode == LocalizationMode::kSemantic;
     const Localizer localizer(on_semantic ? semantic : full, lo);
-    for (const auto& seq : sequences) {
+    for (size_t si = 0; si < sequences.size(); ++si) {
+      const SequenceData& seq = sequences[si];
       const size_t base = done;
       LocalizeProgress lp;
       if (progress)
         lp = [&progress, base, total_frames](size_t d, size_t) {
           progress("localize", base + d, total_frames);
         };
-      const SequenceLocalization s = localizeSequence(
+      SequenceLocalization s = localizeSequence(
           localizer, seq, seq.detections ? &*seq.detections : nullptr, o.threads, lp);
       done += seq.frames.size();
       nlohmann::json settings = lo.toJson();
@@ -206,9 +209,54 @@ DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
       settings["sequence"] = "dataset/" + seq.name;
       settings["detections"] = "detections.json (simulated detector)";
       writeLocalization(runs / seq.name / mode_name, s, settings);
+      records.push_back({mode_name, si, std::move(s)});
     }
   }
   res.stages.push_back({"localize", secondsSince(t0)});
+
+  // Stage 4: the relative-pose experiment (the paper's image matching) on the full map.
+  t0 = std::chrono::steady_clock::now();
+  RelposeExperimentOptions ro;
+  ro.sequences = res.sequences;
+  ro.threads = o.threads;
+  ro.two_view.matcher.seed = o.seed;
+  RelposeProgress rp;
+  if (progress) rp = [&progress](size_t d, size_t t) { progress("relpose", d, t); };
+  const RelposeExperiment relpose = runRelposeExperiment(full, dataset, ro, rp);
+  writeRelposeTables(relpose, o.out / "results");
+  res.stages.push_back({"relpose", secondsSince(t0)});
+
+  // Stage 5: evaluation tables.
+  t0 = std::chrono::steady_clock::now();
+  const LocalizationRuns evaluated = evaluateRuns(runs, dataset);
+  writeLocalizationTables(evaluated, o.out / "results");
+  res.tables_markdown = "## Relocalization\n\n" + evaluated.toMarkdown() +
+                        "\n## Relative pose\n\n" + relpose.toMarkdown() + "\n" +
+                        semanticVersusBaseline(evaluated);
+  res.stages.push_back({"evaluate", secondsSince(t0)});
+
+  // Stage 6: the report.
+  t0 = std::chrono::steady_clock::now();
+  if (progress) progress("report", 0, 1);
+  DemoReportInputs ri;
+  ri.options = o;
+  ri.stages = res.stages;
+  ri.scene = readJsonIfPresent(dataset / "scene.json");
+  ri.full_map = mapInfo(full);
+  ri.full_map["file_bytes"] = fs::file_size(maps / "full.map");
+  ri.semantic_map = mapInfo(semantic);
+  ri.semantic_map["file_bytes"] = fs::file_size(maps / "semantic.map");
+  ri.dataset_dir = dataset;
+  ri.runs = evaluated;
+  ri.relpose = relpose;
+  ri.match_figures = demoMatchFigures(o.modes, o.seed, full, semantic, dataset / kMapSequenceName,
+                                      sequences, records);
+  res.report = o.out / "report" / "index.html";
+  fs::create_directories(res.report.parent_path());
+  res.stages.push_back({"report", secondsSince(t0)});
+  ri.stages = res.stages;
+  writeDemoReport(ri, res.report);
+  if (progress) progress("report", 1, 1);
 
   res.total_seconds = secondsSince(t_start);
   nlohmann::json j = res.toJson();

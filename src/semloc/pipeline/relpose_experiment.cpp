@@ -244,6 +244,17 @@ RelposeExperiment runRelposeExperiment(const SparseMap& map, const fs::path& dat
         throw InputError(sf.image.string() + ": image size differs from the map's camera");
       ref.camera = map.camera;
       ref.detections = detectionsOf(survey, sf.key, ref.gray.size());
+      // The map frame's own features are the whole-image features of its image with the map's
+      // extractor (a full map keeps them all), and the query's were extracted for retrieval:
+      // baseline and post reuse both instead of extracting them again.
+      Features ref_features;
+      query.unmasked = &qfeat;
+      if (map.keep == "all") {
+        ref_features.keypoints = map.frames[f].keypoints;
+        ref_features.descriptors = map.frames[f].descriptors;
+        ref_features.norm = map.descriptor_norm;
+        ref.unmasked = &ref_features;
+      }
       const Rigid3 T_ref_query = relativePose(*qf.T_world_cam, *sf.T_world_cam);
       for (size_t m = 0; m < n_modes; ++m) {
         RelposeExperimentPair& p = ex.pairs[j * n_modes + m];

@@ -73,8 +73,8 @@ TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const Cla
       masked ? maskFromDetections(a.detections, a.gray.size(), class_filter) : cv::Mat();
   const cv::Mat mask_b =
       masked ? maskFromDetections(b.detections, b.gray.size(), class_filter) : cv::Mat();
-  r.features0 = extractor->extract(a.gray, mask_a);
-  r.features1 = extractor->extract(b.gray, mask_b);
+  r.features0 = !masked && a.unmasked ? *a.unmasked : extractor->extract(a.gray, mask_a);
+  r.features1 = !masked && b.unmasked ? *b.unmasked : extractor->extract(b.gray, mask_b);
   r.labels0 = labelKeypoints(r.features0.keypoints, a.detections, class_filter);
   r.labels1 = labelKeypoints(r.features1.keypoints, b.detections, class_filter);
   if (masked) {

@@ -41,6 +41,10 @@ struct TwoViewImage {
   cv::Mat gray;                       // 8-bit grayscale
   std::vector<Detection> detections;  // clipped to the image
   Camera camera;
+  // The features of `gray` over the whole image with the options' extractor, when the caller
+  // already has them (a map frame's, a retrieval query's): baseline and post use them instead of
+  // extracting again (pre detects inside the mask, so it always extracts). Not owned.
+  const Features* unmasked = nullptr;
 };
 
 struct TwoViewResult {

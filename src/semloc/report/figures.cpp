@@ -93,6 +93,7 @@ std::string positionErrorCdf(const ModeErrors& by_mode, const std::string& title
   o.x_label = "position error (m)";
   o.threshold = 0.3;
   o.threshold_label = "0.3 m";
+  o.log_x = true;  // errors span millimetres (localized) to metres (wrong)
   return errorCdfFigure(by_mode, o);
 }
 
@@ -102,6 +103,7 @@ std::string rotationErrorCdf(const ModeErrors& by_mode, const std::string& title
   o.x_label = "rotation error (deg)";
   o.threshold = 5;
   o.threshold_label = "5 deg";
+  o.log_x = true;
   return errorCdfFigure(by_mode, o);
 }
 
