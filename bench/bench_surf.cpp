@@ -65,6 +65,14 @@ cv::Mat mask30(const cv::Size& size) {
   return mask;
 }
 
+// A second 30% mask whose keypoint share is closer to its area share: a band of 0.3 of the
+// width along the left edge (one long border, so little dilation).
+cv::Mat band30(const cv::Size& size) {
+  cv::Mat mask = cv::Mat::zeros(size, CV_8U);
+  mask(cv::Rect(0, 0, static_cast<int>(size.width * 0.3), size.height)).setTo(255);
+  return mask;
+}
+
 int main(int argc, char** argv) {
   if (argc == 4 && std::string(argv[1]) == "--write-mask") {  // for callgrind_counts.sh
     const cv::Mat img = cv::imread(argv[3], cv::IMREAD_GRAYSCALE);
@@ -85,6 +93,7 @@ int main(int argc, char** argv) {
       return 1;
     }
     const cv::Mat mask = mask30(gray.size());
+    const cv::Mat band = band30(gray.size());
 
     semloc::surf::SurfOptions fixed;
     semloc::surf::SurfOptions upright;
@@ -114,6 +123,10 @@ int main(int argc, char** argv) {
         {"SURF h400 detect only", medianTime(runs, [&] { return detectOnly(cv::Mat()); })});
     rows.push_back(
         {"SURF h400, 30% mask, detect only", medianTime(runs, [&] { return detectOnly(mask); })});
+    rows.push_back({"SURF h400, 30% left band, detect+describe",
+                    medianTime(runs, [&] { return runSurf(fixed, gray, band); })});
+    rows.push_back({"SURF h400, 30% left band, detect only",
+                    medianTime(runs, [&] { return detectOnly(band); })});
     rows.push_back({"OpenCV SIFT detect+describe", medianTime(runs, [&] {
                       auto sift = cv::SIFT::create();
                       std::vector<cv::KeyPoint> kps;
@@ -128,6 +141,11 @@ int main(int argc, char** argv) {
                 rows[0].t.ms / rows.back().t.ms);
     std::printf("| %s | masked / unmasked detect only (CPU) | | %.2f | |\n", name.c_str(),
                 rows[5].t.ms / rows[4].t.ms);
+    std::printf("| %s | masked / unmasked detect+describe (CPU) | | %.2f | |\n", name.c_str(),
+                rows[3].t.ms / rows[0].t.ms);
+    std::printf(
+        "| %s | left band / unmasked detect only, detect+describe (CPU) | | %.2f, %.2f | |\n",
+        name.c_str(), rows[7].t.ms / rows[4].t.ms, rows[6].t.ms / rows[0].t.ms);
   }
   return 0;
 }

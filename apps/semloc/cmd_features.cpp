@@ -21,6 +21,7 @@ struct FeaturesArgs {
   double threshold = -1;
   bool upright = false, extended = false;
   int repeat = 1;
+  int threads = 1;
 };
 
 void parseDynamic(const std::string& text, ExtractorOptions* o) {
@@ -38,6 +39,8 @@ void parseDynamic(const std::string& text, ExtractorOptions* o) {
 
 void runFeatures(const FeaturesArgs& a) {
   require(a.repeat >= 1, "--repeat must be >= 1");
+  require(a.threads >= 1, "--threads must be >= 1");
+  require(a.threads == 1 || a.features == "surf", "--threads needs --features surf");
   ExtractorOptions o;
   o.name = a.features;
   o.threshold = a.threshold;
@@ -60,9 +63,10 @@ void runFeatures(const FeaturesArgs& a) {
   for (int r = 0; r < a.repeat; ++r) {
     // A fresh extractor per run: the sequential method would otherwise carry its threshold.
     std::unique_ptr<FeatureExtractor> ex;
-    if (sequential) {
+    if (o.name == "surf") {
       auto so = SurfExtractor::surfOptions(o);
-      so.mode = surf::ThresholdMode::kSequential;
+      if (sequential) so.mode = surf::ThresholdMode::kSequential;
+      so.threads = a.threads;
       ex = std::make_unique<SurfExtractor>(o, so);
     } else {
       ex = createExtractor(o);
@@ -103,6 +107,9 @@ void registerFeatures(CLI::App& app) {
   cmd->add_option("--mask", args->mask, "Mask image (non-zero = detect there)");
   cmd->add_flag("--upright", args->upright, "No orientation");
   cmd->add_flag("--extended", args->extended, "128-D descriptors (surf)");
+  cmd->add_option("--threads", args->threads,
+                  "surf: TBB worker threads (the same features for any count)")
+      ->capture_default_str();
   cmd->add_option("--repeat", args->repeat, "Runs to time (the median is printed)")
       ->capture_default_str();
   cmd->add_option(

@@ -24,6 +24,7 @@ struct BuildArgs {
   double epipolar_px = 2.0, max_reproj_px = 3.0, min_angle_deg = 1.5;
   double kf_baseline = 0, kf_rotation = 0;
   int temporal = 3, retrieval = 5, branching = 10, depth = 4;
+  int threads = 0;
   bool full_ba = false;
   std::string loss = "huber";
 };
@@ -75,6 +76,7 @@ void runBuild(const BuildArgs& a) {
   o.keyframe_min_rotation_deg = a.kf_rotation;
   o.temporal_neighbours = a.temporal;
   o.retrieval_candidates = a.retrieval;
+  o.threads = a.threads;
   o.bundle.refine_poses = a.full_ba;
   o.bundle.loss = a.loss;
   if (a.full_ba && a.loss == "none") o.bundle.loss = "huber";
@@ -152,6 +154,10 @@ void registerMap(CLI::App& app) {
   build->add_option("--temporal", b->temporal, "Temporal neighbours matched on each side")
       ->capture_default_str();
   build->add_option("--retrieval", b->retrieval, "Retrieval candidates matched per frame")
+      ->capture_default_str();
+  build
+      ->add_option("--threads", b->threads,
+                   "Worker threads for features and matching (0 = all cores; same map for any)")
       ->capture_default_str();
   build->add_flag("--full-ba", b->full_ba, "Full bundle adjustment (poses too, robust loss)");
   build->add_option("--loss", b->loss, "Bundle adjustment loss: none | huber | cauchy")

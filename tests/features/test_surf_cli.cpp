@@ -3,7 +3,9 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "support/cli.h"
@@ -52,6 +54,38 @@ TEST(FeaturesCli, DynamicAndBadOptions) {
   EXPECT_EQ(rc, 2) << out;
   out = runCli("features /nonexistent.png", &rc);
   EXPECT_EQ(rc, 2) << out;
+}
+
+// --threads N: the same keypoints and descriptors (byte-identical CSV) as one thread.
+TEST(FeaturesCli, ThreadsGiveIdenticalOutput) {
+  SEMLOC_REQUIRE_SHARED();
+  TempDir tmp;
+  std::string image = "'";
+  image += issReal("m0000182.jpg").string();
+  image += "'";
+  auto slurp = [](const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  int rc = 0;
+  const char* variants[] = {"", " --extended", " --dynamic 1000:5000"};
+  for (const char* extra : variants) {
+    const auto one = tmp / "t1.csv", four = tmp / "t4.csv";
+    std::string args = "features ";
+    args += image;
+    args += extra;
+    std::string out = runCli(args + " --threads 1 --out " + one.string(), &rc);
+    ASSERT_EQ(rc, 0) << out;
+    out = runCli(args + " --threads 4 --out " + four.string(), &rc);
+    ASSERT_EQ(rc, 0) << out;
+    const std::string a = slurp(one), b = slurp(four);
+    EXPECT_GT(a.size(), 10000u);
+    EXPECT_TRUE(a == b) << "options '" << extra << "': 1 and 4 threads differ";
+  }
+  runCli("features " + image + " --features sift --threads 2", &rc);
+  EXPECT_EQ(rc, 2);
+  runCli("features " + image + " --threads 0", &rc);
+  EXPECT_EQ(rc, 2);
 }
 
 }  // namespace

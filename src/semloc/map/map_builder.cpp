@@ -1,10 +1,15 @@
 #include "semloc/map/map_builder.h"
 
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <map>
+#include <mutex>
 #include <numeric>
 #include <set>
 #include <sstream>
@@ -203,6 +208,7 @@ void MapBuildOptions::Check() const {
           "triangulation angle must be in [0, 90)");
   require(max_reprojection_error_px > 0, "reprojection threshold must be > 0");
   require(keep == "all" || keep == "static", "keep must be all or static");
+  require(threads >= 0, "threads must be >= 0 (0 = all cores)");
   require(pose_noise_cm >= 0 && pose_noise_deg >= 0 && std::isfinite(pose_noise_cm) &&
               std::isfinite(pose_noise_deg),
           "pose noise must be finite and >= 0");
@@ -301,8 +307,16 @@ MapBuildResult buildMap(const MapSequence& seq, const MapBuildOptions& options,
   MapBuildResult result;
   MapBuildStats& st = result.stats;
   SparseMap& map = result.map;
+  std::mutex report_mutex;
   auto report = [&](const std::string& stage, size_t done, size_t total) {
-    if (progress) progress(stage, done, total);
+    if (!progress) return;
+    std::lock_guard<std::mutex> lock(report_mutex);
+    progress(stage, done, total);
+  };
+  // Runs body(i) for i in [0, n) on the worker threads; every body writes only its own slot.
+  tbb::task_arena arena(options.threads == 0 ? tbb::task_arena::automatic : options.threads);
+  auto parallel = [&](size_t n, auto&& body) {
+    arena.execute([&] { tbb::parallel_for(size_t{0}, n, [&](size_t i) { body(i); }); });
   };
   auto timed = [&](const std::string& stage, auto&& fn) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -348,8 +362,11 @@ MapBuildResult buildMap(const MapSequence& seq, const MapBuildOptions& options,
   map.frames.resize(nk);
   std::vector<std::vector<Eigen::Vector2d>> normalized(nk);
   timed("features", [&] {
-    const auto extractor = createExtractor(options.extractor);
-    for (size_t k = 0; k < nk; ++k) {
+    const auto extractor = createExtractor(options.extractor);  // stateless: shared by threads
+    std::atomic<size_t> done{0};
+    std::vector<size_t> counts(nk, 0);
+    std::vector<int> norms(nk, cv::NORM_L2);
+    parallel(nk, [&](size_t k) {
       const auto& im = seq.images[keyframes[k]];
       const cv::Mat gray = loadGray(im.path);
       if (gray.cols != camera.width || gray.rows != camera.height)
@@ -361,7 +378,7 @@ MapBuildResult buildMap(const MapSequence& seq, const MapBuildOptions& options,
       fr.T_world_cam = poses[k];
       fr.keypoints = std::move(f.keypoints);
       fr.descriptors = f.descriptors;
-      map.descriptor_norm = f.norm;
+      norms[k] = f.norm;
       if (seq.detections) {
         const auto boxes = clipDetections(seq.detections->find(im.name), gray.size(), im.name);
         fr.labels = labelKeypoints(fr.keypoints, boxes);
@@ -372,9 +389,12 @@ MapBuildResult buildMap(const MapSequence& seq, const MapBuildOptions& options,
       normalized[k].reserve(fr.size());
       for (const auto& kp : fr.keypoints)
         normalized[k].push_back(camera.pixelToNormalized({kp.pt.x, kp.pt.y}));
-      st.keypoints += fr.size();
-      report("features", k + 1, nk);
-    }
+      counts[k] = fr.size();
+      const size_t n = ++done;
+      report("features", n, nk);
+    });
+    for (size_t k = 0; k < nk; ++k) st.keypoints += counts[k];
+    if (nk > 0) map.descriptor_norm = norms[0];
   });
   const bool binary = map.binaryDescriptors();
 
@@ -422,25 +442,45 @@ MapBuildResult buildMap(const MapSequence& seq, const MapBuildOptions& options,
   timed("matching", [&] {
     const double f2 = focal * focal;
     const double thr = 2.0 * options.epipolar_threshold_px * options.epipolar_threshold_px / f2;
-    size_t done = 0;
-    for (const auto& [a, b] : pairs) {
+    const std::vector<std::pair<int, int>> pair_list(pairs.begin(), pairs.end());
+    // One matcher index per frame, built once (the index matchDescriptors would build for that
+    // frame as the train side: the matches are those of matchDescriptors), pairs in parallel.
+    // With SURF, the Laplacian signs restrict candidates to pairs of the same sign.
+    std::vector<int> needed(nk, options.matcher.mutual ? 1 : 0);
+    for (const auto& [a, b] : pair_list) needed[b] = 1;
+    std::vector<std::vector<int8_t>> signs(nk);
+    std::vector<std::unique_ptr<FrameMatcher>> index(nk);
+    parallel(nk, [&](size_t k) {
+      signs[k] = laplacianSigns(map.frames[k].keypoints, options.extractor.name);
+      if (needed[k] && map.frames[k].size() >= 2)
+        index[k] = std::make_unique<FrameMatcher>(map.frames[k].descriptors, map.descriptor_norm,
+                                                  options.matcher, signs[k]);
+    });
+    std::vector<std::vector<cv::DMatch>> verified(pair_list.size());
+    std::vector<size_t> raw(pair_list.size(), 0);
+    std::atomic<size_t> done{0};
+    parallel(pair_list.size(), [&](size_t p) {
+      const auto [a, b] = pair_list[p];
       const auto& fa = map.frames[a];
-      const auto& fb = map.frames[b];
-      ++done;
-      if (fa.size() < 2 || fb.size() < 2) continue;
-      const auto matches =
-          matchDescriptors(fa.descriptors, fb.descriptors, map.descriptor_norm, options.matcher);
-      st.matches += matches.size();
-      const Rigid3 T_b_a = relativePose(poses[a], poses[b]);
-      const Eigen::Matrix3d E = essentialFromPose(T_b_a.linear(), T_b_a.translation());
-      for (const auto& m : matches) {
-        if (symmetricEpipolarSq(E, normalized[a][m.queryIdx], normalized[b][m.trainIdx]) > thr)
-          continue;
-        ++st.verified_matches;
+      if (fa.size() >= 2 && index[b]) {
+        const auto matches = index[b]->match(fa.descriptors, signs[a], index[a].get());
+        raw[p] = matches.size();
+        const Rigid3 T_b_a = relativePose(poses[a], poses[b]);
+        const Eigen::Matrix3d E = essentialFromPose(T_b_a.linear(), T_b_a.translation());
+        for (const auto& m : matches)
+          if (symmetricEpipolarSq(E, normalized[a][m.queryIdx], normalized[b][m.trainIdx]) <= thr)
+            verified[p].push_back(m);
+      }
+      const size_t n = ++done;
+      report("matching", n, pair_list.size());
+    });
+    for (size_t p = 0; p < pair_list.size(); ++p) {
+      const auto [a, b] = pair_list[p];
+      st.matches += raw[p];
+      st.verified_matches += verified[p].size();
+      for (const auto& m : verified[p])
         uf.unite(static_cast<uint32_t>(offset[a] + m.queryIdx),
                  static_cast<uint32_t>(offset[b] + m.trainIdx));
-      }
-      report("matching", done, pairs.size());
     }
   });
 

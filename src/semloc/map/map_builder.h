@@ -70,6 +70,8 @@ struct MapBuildOptions {
   // Survey-pose perturbation (per axis, normal; seeded by `seed`): simulates a misregistered map.
   double pose_noise_cm = 0, pose_noise_deg = 0;
   uint64_t seed = 0;
+  // Worker threads (TBB) for features and matching; 0 = all cores. The map does not depend on it.
+  int threads = 0;
 
   void Check() const;  // throws OptionError
   nlohmann::json toJson() const;
@@ -101,7 +103,7 @@ struct MapBuildResult {
   MapBuildStats stats;
 };
 
-// progress(stage, done, total)
+// progress(stage, done, total); called from one thread at a time (serialised), done increasing.
 using BuildProgress = std::function<void(const std::string&, size_t, size_t)>;
 
 // Builds a map from a sequence with known poses. `vocabulary`, when given, is used instead of

@@ -4,6 +4,7 @@
 #include <memory>
 #include <opencv2/core.hpp>
 #include <opencv2/flann.hpp>
+#include <string>
 #include <vector>
 
 #include "semloc/features/extractor.h"
@@ -16,6 +17,9 @@ struct MatcherOptions {
   int flann_trees = 4;    // randomised kd-trees (float descriptors)
   int flann_checks = 64;  // leaves visited per query
   uint64_t seed = 0;      // seeds the kd-tree construction: the same inputs give the same matches
+  // When both sides carry Laplacian signs (SURF), only pairs of the same sign are candidates:
+  // each sign class is matched separately (its own index) and the results merged.
+  bool laplacian_sign = true;
 
   void Check() const;
 };
@@ -33,9 +37,57 @@ std::vector<cv::DMatch> matchDescriptors(const cv::Mat& d0, const cv::Mat& d1, i
                                          const MatcherOptions& options);
 
 // The same restricted to subsets of rows (indices into d0 and d1); returned indices are the
-// original row indices.
+// original row indices. signs0/signs1 (per row of d0/d1, or empty): as the signed
+// matchDescriptors.
 std::vector<cv::DMatch> matchSubsets(const cv::Mat& d0, const std::vector<int>& rows0,
                                      const cv::Mat& d1, const std::vector<int>& rows1, int norm,
-                                     const MatcherOptions& options);
+                                     const MatcherOptions& options,
+                                     const std::vector<int8_t>& signs0 = {},
+                                     const std::vector<int8_t>& signs1 = {});
+
+// The Laplacian signs (+1 / -1, one per keypoint) where the extractor keeps them with its
+// keypoints (SURF: KeyPoint::class_id), else empty (no sign information).
+std::vector<int8_t> laplacianSigns(const std::vector<cv::KeyPoint>& keypoints,
+                                   const std::string& extractor_name);
+
+// matchDescriptors with signs: when signs0 and signs1 are both given (one per row, +1 / -1) and
+// options.laplacian_sign is set, the rows of each sign are matched only with the rows of the
+// same sign (ratio test within the class); otherwise as matchDescriptors.
+std::vector<cv::DMatch> matchDescriptors(const cv::Mat& d0, const std::vector<int8_t>& signs0,
+                                         const cv::Mat& d1, const std::vector<int8_t>& signs1,
+                                         int norm, const MatcherOptions& options);
+
+// One train set of descriptors with its search index built once, for matching many query sets
+// against it (map building: one per frame). match(query) gives what matchDescriptors(query,
+// train) gives (with signs: the signed overload), without rebuilding the index. Thread-safe
+// after construction.
+class FrameMatcher {
+ public:
+  FrameMatcher(const cv::Mat& train, int norm, const MatcherOptions& options,
+               std::vector<int8_t> signs = {});
+  ~FrameMatcher();
+  FrameMatcher(const FrameMatcher&) = delete;
+  FrameMatcher& operator=(const FrameMatcher&) = delete;
+
+  // Ratio-test matches (queryIdx: query rows, trainIdx: train rows), sorted by queryIdx.
+  // options.mutual: `reverse` must be the FrameMatcher of `query` (same options).
+  std::vector<cv::DMatch> match(const cv::Mat& query, const std::vector<int8_t>& query_signs = {},
+                                const FrameMatcher* reverse = nullptr) const;
+  size_t size() const { return static_cast<size_t>(train_.rows); }
+
+ private:
+  struct Part;
+  // Nearest train row of each query row (-1 none), for the mutual check.
+  std::vector<int> nearest(const cv::Mat& query, const std::vector<int8_t>& query_signs) const;
+  void knn(const cv::Mat& query, const std::vector<int8_t>& query_signs,
+           std::vector<cv::DMatch>* ratio_matches, std::vector<int>* best) const;
+
+  cv::Mat train_;
+  int norm_;
+  MatcherOptions options_;
+  bool signed_ = false;
+  std::vector<int8_t> signs_;                 // when signed_
+  std::vector<std::unique_ptr<Part>> parts_;  // one (unsigned) or two (sign +1, sign -1)
+};
 
 }  // namespace semloc

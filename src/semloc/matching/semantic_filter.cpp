@@ -16,7 +16,9 @@ std::vector<cv::DMatch> filterClassConsistent(const std::vector<cv::DMatch>& mat
 
 std::vector<cv::DMatch> matchWithinClasses(const Features& f0, const std::vector<LabelSet>& labels0,
                                            const Features& f1, const std::vector<LabelSet>& labels1,
-                                           uint64_t classes, const MatcherOptions& options) {
+                                           uint64_t classes, const MatcherOptions& options,
+                                           const std::vector<int8_t>& signs0,
+                                           const std::vector<int8_t>& signs1) {
   std::map<int, cv::DMatch> best;  // query index -> closest match over classes
   for (int c = 0; c <= kMaxClassId; ++c) {
     if (!((classes >> c) & 1u)) continue;
@@ -26,8 +28,8 @@ std::vector<cv::DMatch> matchWithinClasses(const Features& f0, const std::vector
     for (size_t i = 0; i < labels1.size(); ++i)
       if (hasLabel(labels1[i], c)) rows1.push_back(static_cast<int>(i));
     if (rows0.empty() || rows1.empty()) continue;
-    for (const auto& m :
-         matchSubsets(f0.descriptors, rows0, f1.descriptors, rows1, f0.norm, options)) {
+    for (const auto& m : matchSubsets(f0.descriptors, rows0, f1.descriptors, rows1, f0.norm,
+                                      options, signs0, signs1)) {
       auto it = best.find(m.queryIdx);
       if (it == best.end() || m.distance < it->second.distance) best[m.queryIdx] = m;
     }

@@ -19,8 +19,11 @@ std::vector<cv::DMatch> filterClassConsistent(const std::vector<cv::DMatch>& mat
 // with it in image 0 against those labelled with it in image 1 (ratio test within the class),
 // and pools the results. A pair found through several classes is kept once (the closest);
 // a query keypoint matched to different keypoints through different classes keeps the closest.
+// signs0/signs1: Laplacian signs (laplacianSigns), used as by the signed matchDescriptors.
 std::vector<cv::DMatch> matchWithinClasses(const Features& f0, const std::vector<LabelSet>& labels0,
                                            const Features& f1, const std::vector<LabelSet>& labels1,
-                                           uint64_t classes, const MatcherOptions& options);
+                                           uint64_t classes, const MatcherOptions& options,
+                                           const std::vector<int8_t>& signs0 = {},
+                                           const std::vector<int8_t>& signs1 = {});
 
 }  // namespace semloc

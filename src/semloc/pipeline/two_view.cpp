@@ -84,20 +84,23 @@ TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const Cla
   r.ms_features = msSince(t0);
 
   t0 = std::chrono::steady_clock::now();
+  // SURF's Laplacian signs: only same-sign pairs are candidates (MatcherOptions::laplacian_sign).
+  const auto signs0 = laplacianSigns(r.features0.keypoints, options.extractor.name);
+  const auto signs1 = laplacianSigns(r.features1.keypoints, options.extractor.name);
   switch (options.mode) {
     case TwoViewMode::kBaseline:
-      r.matches = matchDescriptors(r.features0.descriptors, r.features1.descriptors,
+      r.matches = matchDescriptors(r.features0.descriptors, signs0, r.features1.descriptors, signs1,
                                    r.features0.norm, options.matcher);
       break;
     case TwoViewMode::kPre:
       r.matches = matchWithinClasses(r.features0, r.labels0, r.features1, r.labels1, class_filter,
-                                     options.matcher);
+                                     options.matcher, signs0, signs1);
       break;
     case TwoViewMode::kPost:
-      r.matches =
-          filterClassConsistent(matchDescriptors(r.features0.descriptors, r.features1.descriptors,
-                                                 r.features0.norm, options.matcher),
-                                r.labels0, r.labels1);
+      r.matches = filterClassConsistent(
+          matchDescriptors(r.features0.descriptors, signs0, r.features1.descriptors, signs1,
+                           r.features0.norm, options.matcher),
+          r.labels0, r.labels1);
       break;
   }
   r.ms_matching = msSince(t0);

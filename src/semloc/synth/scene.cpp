@@ -1,6 +1,7 @@
 #include "semloc/synth/scene.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 namespace semloc {
@@ -311,6 +312,30 @@ SynthWorld buildSynthWorld(uint64_t seed, const TextureFactory& textures) {
   for (int i = 0; i < 8; ++i)
     add("cable", i % 4, uniform(rng, 1.5, L - 1.5), uniform(rng, 0.3, 1.8), 0.2);
   return w;
+}
+
+namespace {
+
+// Distance from q (box frame, centred) to the surface of the box of half extents h.
+double boxSurfaceDistance(const Eigen::Vector3d& q, const Eigen::Vector3d& h) {
+  const Eigen::Vector3d d = q.cwiseAbs() - h;
+  if (d.maxCoeff() > 0) return d.cwiseMax(0.0).norm();  // outside
+  return -d.maxCoeff();                                 // inside: nearest face
+}
+
+}  // namespace
+
+double distanceToSurface(const SynthWorld& world, const SceneState& state,
+                         const Eigen::Vector3d& p) {
+  const Eigen::Vector3d module_half(world.length / 2, world.width / 2, world.height / 2);
+  double best = boxSurfaceDistance(p - Eigen::Vector3d(world.length / 2, 0, 0), module_half);
+  for (const SceneObject& o : state.objects)
+    for (const BoxPart& b : o.parts) {
+      const Eigen::Matrix3d R = o.pose.rotation() * b.R;  // world_from_part
+      const Eigen::Vector3d c = o.pose * b.center;
+      best = std::min(best, boxSurfaceDistance(R.transpose() * (p - c), b.half));
+    }
+  return best;
 }
 
 }  // namespace semloc

@@ -98,6 +98,13 @@ class ObjectFactory {
   const TextureFactory& t_;
 };
 
+// Distance (metres) from a world point to the nearest surface of the scene: the six walls of the
+// module box and the faces of every box part of `state`'s objects (the geometry the renderer
+// ray-casts). Exact: for a point inside a box, the distance to its nearest face; outside, the
+// Euclidean distance to the box.
+double distanceToSurface(const SynthWorld& world, const SceneState& state,
+                         const Eigen::Vector3d& p_world);
+
 // Builds the module and its year-0 scene from a seed.
 // A pose as scene.json / changes.json store it: {"t": [x, y, z], "q_xyzw": [x, y, z, w]}.
 nlohmann::json poseJson(const Rigid3& T);

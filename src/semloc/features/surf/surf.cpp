@@ -109,10 +109,15 @@ class Frame {
   }
   const cv::KeyPoint& keypoint(size_t k) const { return keypoints_[k]; }
 
-  // Accepted keypoints with response > threshold, in order.
-  std::vector<size_t> above(double threshold) {
+  // Accepted keypoints with response > threshold, in order. threads > 1: the candidates are
+  // evaluated (interpolation, mask, orientation) on TBB workers first; each writes only its own
+  // slot, so the result is the same for any thread count.
+  std::vector<size_t> above(double threshold, int threads = 1) {
+    size_t n = 0;
+    while (n < extrema_.size() && responses_[n] > threshold) ++n;
+    if (threads > 1) forEach(n, threads, [&](size_t k) { accept(k); });
     std::vector<size_t> out;
-    for (size_t k = 0; k < extrema_.size() && responses_[k] > threshold; ++k)
+    for (size_t k = 0; k < n; ++k)
       if (accept(k)) out.push_back(k);
     return out;
   }
@@ -196,7 +201,7 @@ void SurfFeature2D::run(const cv::Mat& gray, const cv::Mat& mask,
       kept = select();
     }
   } else {
-    kept = frame.above(options_.hessian_threshold);
+    kept = frame.above(options_.hessian_threshold, options_.threads);
   }
   if (options_.max_keypoints > 0 && kept.size() > static_cast<size_t>(options_.max_keypoints))
     kept.resize(static_cast<size_t>(options_.max_keypoints));
