@@ -4,7 +4,6 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -313,6 +312,13 @@ MapBuildResult buildMap(const MapSequence& seq, const MapBuildOptions& options,
     std::lock_guard<std::mutex> lock(report_mutex);
     progress(stage, done, total);
   };
+  // One more item of a parallel stage done: counts and reports under one lock (so the reported
+  // counts increase).
+  auto advance = [&](const std::string& stage, size_t* done, size_t total) {
+    std::lock_guard<std::mutex> lock(report_mutex);
+    ++*done;
+    if (progress) progress(stage, *done, total);
+  };
   // Runs body(i) for i in [0, n) on the worker threads; every body writes only its own slot.
   tbb::task_arena arena(options.threads == 0 ? tbb::task_arena::automatic : options.threads);
   auto parallel = [&](size_t n, auto&& body) {
@@ -363,7 +369,7 @@ MapBuildResult buildMap(const MapSequence& seq, const MapBuildOptions& options,
   std::vector<std::vector<Eigen::Vector2d>> normalized(nk);
   timed("features", [&] {
     const auto extractor = createExtractor(options.extractor);  // stateless: shared by threads
-    std::atomic<size_t> done{0};
+    size_t done = 0;
     std::vector<size_t> counts(nk, 0);
     std::vector<int> norms(nk, cv::NORM_L2);
     parallel(nk, [&](size_t k) {
@@ -390,8 +396,7 @@ MapBuildResult buildMap(const MapSequence& seq, const MapBuildOptions& options,
       for (const auto& kp : fr.keypoints)
         normalized[k].push_back(camera.pixelToNormalized({kp.pt.x, kp.pt.y}));
       counts[k] = fr.size();
-      const size_t n = ++done;
-      report("features", n, nk);
+      advance("features", &done, nk);
     });
     for (size_t k = 0; k < nk; ++k) st.keypoints += counts[k];
     if (nk > 0) map.descriptor_norm = norms[0];
@@ -458,7 +463,7 @@ MapBuildResult buildMap(const MapSequence& seq, const MapBuildOptions& options,
     });
     std::vector<std::vector<cv::DMatch>> verified(pair_list.size());
     std::vector<size_t> raw(pair_list.size(), 0);
-    std::atomic<size_t> done{0};
+    size_t done = 0;
     parallel(pair_list.size(), [&](size_t p) {
       const auto [a, b] = pair_list[p];
       const auto& fa = map.frames[a];
@@ -471,8 +476,7 @@ MapBuildResult buildMap(const MapSequence& seq, const MapBuildOptions& options,
           if (symmetricEpipolarSq(E, normalized[a][m.queryIdx], normalized[b][m.trainIdx]) <= thr)
             verified[p].push_back(m);
       }
-      const size_t n = ++done;
-      report("matching", n, pair_list.size());
+      advance("matching", &done, pair_list.size());
     });
     for (size_t p = 0; p < pair_list.size(); ++p) {
       const auto [a, b] = pair_list[p];
