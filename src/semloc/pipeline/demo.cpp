@@ -81,6 +81,7 @@ MapBuildOptions DemoOptions::mapOptions() const {
   m.matcher.seed = seed;
   m.vocabulary.seed = seed;
   m.keep = "all";
+  m.threads = threads;
   return m;
 }
 
