@@ -37,7 +37,7 @@ struct HeavyFixture {
     o.changes = ChangeLevel::kHeavy;
     o.stats_frames = 0;
     o.threads = 2;
-    o.texture_dir = test::haveShared() ? test::issReal("").string() : "";
+    o.texture_dir = test::issReal("").string();
     generateSynthDataset(o, dir);
     query = readSequence(dir / "iva_kibo_trans", {.require_groundtruth = true});
     SequenceSource src;
@@ -63,6 +63,9 @@ LocalizationSummary runMode(LocalizationMode mode) {
 }
 
 TEST(LocalizationHeavyChanges, BaselineIsConfidentlyWrongAndSemanticModesLessSo) {
+  // With procedural wall textures (no shared data) the same scene does not fool the baseline
+  // (0 confidently wrong of 10 when written): the look-alike walls need the real ISS textures.
+  SEMLOC_REQUIRE_SHARED();
   ASSERT_TRUE(heavy().query.detections.has_value());
   const LocalizationSummary base = runMode(LocalizationMode::kBaseline);
   SCOPED_TRACE("baseline: " + base.toText());
