@@ -416,10 +416,18 @@ LocalizationResult Localizer::localize(const cv::Mat& gray,
     // all landmarks of the same candidates, and re-run RANSAC on the union.
     t0 = Clock::now();
     const cv::Mat extra_desc = rowsOf(feats.descriptors, extra, !feats.binary());
+    // The same candidates in the same order, with the same early stop on the additions'
+    // distinct landmarks.
     std::vector<CandidateMatches> more;
-    for (const CandidateMatches& cm : matched)
+    std::unordered_set<int> seen_more;
+    for (const CandidateMatches& cm : matched) {
       more.push_back(
           matchCandidate(cm.frame, cm.order, extra_desc, extra, impl_->all[cm.frame], false));
+      for (const Corr& c : more.back().corrs) seen_more.insert(c.landmark);
+      if (options_.early_break_landmarks > 0 &&
+          static_cast<int>(seen_more.size()) >= options_.early_break_landmarks)
+        break;
+    }
     // The union: the semantic correspondences first, then the additions.
     std::vector<Corr> uni = corrs;
     aggregate(more, uni, used_l, used_q);
