@@ -1,0 +1,75 @@
+// Issue 6's accuracy check: synthetic 640x480, `--changes none`, sequences td_yaw and
+// iva_kibo_trans, default detections, the default 200-frame survey as the map: >= 95% of frames
+// within 0.3 m and 5 deg in `baseline` and in `semantic-fallback`, median position error < 3 cm
+// and median rotation error < 0.5 deg. Fewer query frames than the demo (cost), same scene.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "semloc/io/dataset.h"
+#include "semloc/localization/sequence_localizer.h"
+#include "semloc/map/map_builder.h"
+#include "semloc/map/sparse_map.h"
+#include "semloc/synth/generator.h"
+#include "support/test_paths.h"
+
+namespace semloc {
+namespace {
+
+constexpr int kQueryFrames = 10;
+
+struct NoChangeFixture {
+  std::filesystem::path dir;
+  SparseMap map;
+  std::vector<SequenceData> queries;
+
+  NoChangeFixture() {
+    dir = std::filesystem::temp_directory_path() /
+          ("semloc_nochange_fixture_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    SynthOptions o;
+    o.sequences = {"td_yaw", "iva_kibo_trans"};
+    o.frames = kQueryFrames;
+    o.changes = ChangeLevel::kNone;
+    o.stats_frames = 0;
+    o.texture_dir = test::issReal("").string();
+    generateSynthDataset(o, dir);
+    for (const auto& s : o.sequences)
+      queries.push_back(readSequence(dir / s, {.require_groundtruth = true}));
+    SequenceSource src;
+    src.dir = dir / kMapSequenceName;
+    map = buildMap(loadMapSequence(src), MapBuildOptions{}).map;
+  }
+  ~NoChangeFixture() {
+    if (!std::getenv("SEMLOC_KEEP_TEST_DIRS")) std::filesystem::remove_all(dir);
+  }
+};
+
+NoChangeFixture& noChange() {
+  static NoChangeFixture f;
+  return f;
+}
+
+TEST(LocalizationNoChanges, BaselineAndSemanticFallbackMeetTheAccuracyCheck) {
+  SEMLOC_REQUIRE_SHARED();
+  for (LocalizationMode mode : {LocalizationMode::kBaseline, LocalizationMode::kSemanticFallback}) {
+    LocalizerOptions o;
+    o.mode = mode;
+    const Localizer loc(noChange().map, o);
+    for (const auto& q : noChange().queries) {
+      ASSERT_TRUE(q.detections.has_value());
+      const LocalizationSummary s =
+          summarize(localizeSequence(loc, q, q.detections ? &*q.detections : nullptr, 0));
+      SCOPED_TRACE(localizationModeName(mode) + " on " + q.name + ": " + s.toText());
+      ASSERT_EQ(s.with_groundtruth, kQueryFrames);
+      EXPECT_GE(s.success_rate, 0.95);
+      EXPECT_LT(s.median_error_m, 0.03);
+      EXPECT_LT(s.median_error_deg, 0.5);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace semloc
