@@ -3,7 +3,6 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <sstream>
 
 #include "commands.h"
 #include "semloc/pipeline/demo.h"
@@ -49,21 +48,13 @@ void runDemoCommand(const DemoArgs& a, const std::string& command_line) {
   if (a.dynamic == "0" || a.dynamic == "off") {
     o.dynamic_min = o.dynamic_max = 0;
   } else {
-    const auto colon = a.dynamic.find(':');
-    try {
-      if (colon == std::string::npos) throw std::invalid_argument("no colon");
-      o.dynamic_min = std::stoi(a.dynamic.substr(0, colon));
-      o.dynamic_max = std::stoi(a.dynamic.substr(colon + 1));
-    } catch (const std::exception&) {
-      throw OptionError("--dynamic needs MIN:MAX (e.g. 1000:5000) or off, got '" + a.dynamic + "'");
-    }
+    ExtractorOptions e;
+    parseDynamic(a.dynamic, &e);
+    o.dynamic_min = e.dynamic_min;
+    o.dynamic_max = e.dynamic_max;
   }
   o.command_line = command_line;
-  if (!a.modes.empty()) {
-    o.modes.clear();
-    std::stringstream ss(a.modes);
-    for (std::string m; std::getline(ss, m, ',');) o.modes.push_back(m);
-  }
+  if (!a.modes.empty()) o.modes = splitList(a.modes);
   o.Check();
   auto bars = std::make_shared<std::map<std::string, std::function<void(size_t, size_t)>>>();
   const DemoProgress progress = [bars](const std::string& stage, size_t done, size_t total) {

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "commands.h"
 #include "semloc/evaluation/run_tables.h"
@@ -65,15 +64,6 @@ void runRuns(const EvalArgs& a) {
     writeLocalizationTables(runs, a.out);
     std::cout << "\nwrote " << a.out << "/localization.md, localization.csv, localization.json\n";
   }
-}
-
-std::vector<std::string> splitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
 }
 
 void runRelposeExperimentCmd(const EvalArgs& a) {

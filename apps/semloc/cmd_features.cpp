@@ -24,19 +24,6 @@ struct FeaturesArgs {
   int threads = 1;
 };
 
-void parseDynamic(const std::string& text, ExtractorOptions* o) {
-  const auto colon = text.find(':');
-  require(colon != std::string::npos, "--dynamic expects MIN:MAX, got '" + text + "'");
-  try {
-    o->dynamic_min = std::stoi(text.substr(0, colon));
-    o->dynamic_max = std::stoi(text.substr(colon + 1));
-  } catch (const std::exception&) {
-    throw OptionError("--dynamic expects MIN:MAX with integers, got '" + text + "'");
-  }
-  require(o->dynamic_min > 0 && o->dynamic_max >= o->dynamic_min,
-          "--dynamic needs 0 < MIN <= MAX, got '" + text + "'");
-}
-
 void runFeatures(const FeaturesArgs& a) {
   require(a.repeat >= 1, "--repeat must be >= 1");
   require(a.threads >= 1, "--threads must be >= 1");

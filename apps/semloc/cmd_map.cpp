@@ -64,16 +64,7 @@ void runBuild(const BuildArgs& a) {
   o.extractor.name = a.features;
   o.extractor.max_features = a.max_features;
   o.extractor.threshold = a.threshold;
-  if (!a.dynamic.empty()) {
-    const auto colon = a.dynamic.find(':');
-    try {
-      if (colon == std::string::npos) throw std::invalid_argument("no colon");
-      o.extractor.dynamic_min = std::stoi(a.dynamic.substr(0, colon));
-      o.extractor.dynamic_max = std::stoi(a.dynamic.substr(colon + 1));
-    } catch (const std::exception&) {
-      throw OptionError("--dynamic needs MIN:MAX (e.g. 1000:5000), got '" + a.dynamic + "'");
-    }
-  }
+  if (!a.dynamic.empty()) parseDynamic(a.dynamic, &o.extractor);
   o.matcher.ratio = a.ratio;
   o.matcher.seed = a.seed;
   o.keep = a.keep;

@@ -1,6 +1,5 @@
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "commands.h"
 #include "semloc/synth/contact_sheet.h"
@@ -31,13 +30,7 @@ void runSynth(const SynthArgs& a) {
   o.seed = a.seed;
   o.changes = changeLevelFromName(a.changes);
   parseSynthSize(a.size, o.width, o.height);
-  if (!a.sequences.empty()) {
-    o.sequences.clear();
-    std::stringstream ss(a.sequences);
-    std::string item;
-    while (std::getline(ss, item, ','))
-      if (!item.empty()) o.sequences.push_back(item);
-  }
+  if (!a.sequences.empty()) o.sequences = splitList(a.sequences);
   o.frames = a.frames;
   o.map_frames = a.map_frames;
   o.motion_blur_samples = a.motion_blur;

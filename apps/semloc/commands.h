@@ -2,6 +2,10 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
+#include <vector>
+
+#include "semloc/features/extractor.h"
 
 namespace semloc::cli {
 
@@ -15,6 +19,11 @@ void registerSynth(CLI::App& app);
 void registerFeatures(CLI::App& app);
 void registerLocalize(CLI::App& app);
 void registerDemo(CLI::App& app);
+
+// Parses --dynamic MIN:MAX into the extractor options (0 < MIN <= MAX); throws OptionError.
+void parseDynamic(const std::string& text, ExtractorOptions* o);
+// Splits a comma-separated list, dropping empty items.
+std::vector<std::string> splitList(const std::string& s);
 
 // A progress reporter that draws "label done/total" on a terminal (stderr) and is silent
 // when stderr is not a terminal.
