@@ -264,18 +264,6 @@ std::string tablesToMarkdown(const std::vector<Table>& tables) {
   return out;
 }
 
-namespace {
-std::string csvField(const std::string& f) {
-  if (f.find_first_of(",\"\n") == std::string::npos) return f;
-  std::string q = "\"";
-  for (char ch : f) {
-    if (ch == '"') q += '"';
-    q += ch;
-  }
-  return q + "\"";
-}
-}  // namespace
-
 std::string tablesToLongCsv(const std::vector<Table>& tables) {
   std::ostringstream s;
   s << "table,sequence,group,column,value,best\n";

@@ -28,6 +28,11 @@ double rotationErrorDeg(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b) 
   return rotationAngleDeg(R_a.transpose() * R_b);
 }
 
+bool viewsNear(const Rigid3& a, const Rigid3& b, double max_m, double max_axis_deg) {
+  return (a.translation() - b.translation()).norm() <= max_m &&
+         angleBetweenDeg(a.linear().col(2), b.linear().col(2)) <= max_axis_deg;
+}
+
 double angleBetweenDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const double na = a.norm(), nb = b.norm();
   if (na == 0 || nb == 0) return 0;

@@ -20,6 +20,9 @@ double rotationAngleDeg(const Eigen::Matrix3d& R);
 double rotationErrorDeg(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b);
 // Angle between two vectors (degrees, in [0, 180]); 0 when either is zero.
 double angleBetweenDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+// Two camera poses (camera-to-world) see the same place: centres within max_m metres and optical
+// axes (camera +z) within max_axis_deg degrees (both inclusive).
+bool viewsNear(const Rigid3& a, const Rigid3& b, double max_m, double max_axis_deg);
 // Translation heading error (degrees). With fold_sign, min(e, 180 - e): the sign of a
 // translation from an essential matrix is ambiguous.
 double headingErrorDeg(const Eigen::Vector3d& t_est, const Eigen::Vector3d& t_gt, bool fold_sign);

@@ -303,10 +303,8 @@ LocalizationResult Localizer::localize(const cv::Mat& gray,
   std::vector<RetrievalResult> cands;
   for (const RetrievalResult& c : all_cands) {
     if (options_.neighbourhood_m > 0 && !cands.empty()) {
-      const Rigid3& T0 = map_.frames[cands.front().frame].T_world_cam;
-      const Rigid3& T1 = map_.frames[c.frame].T_world_cam;
-      if ((T0.translation() - T1.translation()).norm() > options_.neighbourhood_m ||
-          angleBetweenDeg(T0.linear().col(2), T1.linear().col(2)) > options_.neighbourhood_deg)
+      if (!viewsNear(map_.frames[cands.front().frame].T_world_cam, map_.frames[c.frame].T_world_cam,
+                     options_.neighbourhood_m, options_.neighbourhood_deg))
         continue;
     }
     cands.push_back(c);

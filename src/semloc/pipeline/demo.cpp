@@ -241,7 +241,6 @@ DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
   if (progress) progress("report", 0, 1);
   DemoReportInputs ri;
   ri.options = o;
-  ri.stages = res.stages;
   ri.scene = readJsonIfPresent(dataset / "scene.json");
   ri.full_map = mapInfo(full);
   ri.full_map["file_bytes"] = fs::file_size(maps / "full.map");

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "semloc/report/svg_plot.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
 #include "semloc/version.h"
@@ -91,32 +92,7 @@ std::string base64Encode(const std::vector<uint8_t>& bytes) {
   return base64Encode(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
-std::string htmlEscape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
+std::string htmlEscape(const std::string& s) { return escapeMarkup(s, false); }
 
 std::string tableToHtml(const Table& t) {
   std::ostringstream o;

@@ -440,7 +440,7 @@ int seriesRank(const std::string& name) {
   return static_cast<int>(kKnown.size());
 }
 
-std::string xmlEscape(const std::string& s) {
+std::string escapeMarkup(const std::string& s, bool drop_controls) {
   std::string out;
   out.reserve(s.size());
   for (char c : s) {
@@ -462,7 +462,8 @@ std::string xmlEscape(const std::string& s) {
         break;
       default:
         // Control characters other than tab/newline are not allowed in XML 1.0.
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r')
+        if (drop_controls && static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' &&
+            c != '\r')
           out += ' ';
         else
           out += c;

@@ -35,8 +35,11 @@ std::string seriesColor(const std::string& name);
 // The legend order of a name: known modes first, in the order above, then the rest.
 int seriesRank(const std::string& name);
 
-// Escapes & < > " ' for XML text and attribute values.
-std::string xmlEscape(const std::string& text);
+// Escapes & < > " ' for XML and HTML text and attribute values; with `drop_controls`, control
+// characters other than tab, CR and LF (not allowed in XML 1.0) become spaces.
+std::string escapeMarkup(const std::string& text, bool drop_controls);
+// XML text and attribute values (control characters dropped).
+inline std::string xmlEscape(const std::string& text) { return escapeMarkup(text, true); }
 
 enum class SeriesStyle {
   kLine,         // straight segments between points

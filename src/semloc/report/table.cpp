@@ -84,7 +84,6 @@ std::string Table::toMarkdown() const {
   return s.str();
 }
 
-namespace {
 std::string csvField(const std::string& f) {
   if (f.find_first_of(",\"\n") == std::string::npos) return f;
   std::string q = "\"";
@@ -94,7 +93,6 @@ std::string csvField(const std::string& f) {
   }
   return q + "\"";
 }
-}  // namespace
 
 std::string Table::toCsv() const {
   std::ostringstream s;

@@ -47,6 +47,9 @@ struct Table {
   std::string columnLabel(size_t c) const;
 };
 
+// A CSV field, quoted (and inner quotes doubled) when it holds a comma, a quote or a newline.
+std::string csvField(const std::string& field);
+
 // Formats a number with `precision` significant digits ("-" for NaN/inf).
 std::string formatNumber(double value, int precision = 4);
 
