@@ -3,16 +3,9 @@
 // 0.3 m): the changes fool a plain relocalizer. A small dataset (iva_kibo_trans, the sequence
 // where the baseline fails most, few frames) and a small map from the survey, made once.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <cstdlib>
-#include <filesystem>
-
-#include "semloc/io/dataset.h"
 #include "semloc/localization/sequence_localizer.h"
-#include "semloc/map/map_builder.h"
-#include "semloc/map/sparse_map.h"
-#include "semloc/synth/generator.h"
+#include "support/synth_map_fixture.h"
 #include "support/test_paths.h"
 
 namespace semloc {
@@ -21,15 +14,8 @@ namespace {
 constexpr int kQueryFrames = 10;
 constexpr int kSurveyFrames = 80;  // fewer: too sparse a map to localize at all
 
-struct HeavyFixture {
-  std::filesystem::path dir;
-  SparseMap map;
-  SequenceData query;
-
-  HeavyFixture() {
-    dir = std::filesystem::temp_directory_path() /
-          ("semloc_heavy_fixture_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir);
+const test::SynthMapFixture& heavy() {
+  static const test::SynthMapFixture f("heavy", [] {
     SynthOptions o;
     o.sequences = {"iva_kibo_trans"};
     o.frames = kQueryFrames;
@@ -38,19 +24,8 @@ struct HeavyFixture {
     o.stats_frames = 0;
     o.threads = 2;
     o.texture_dir = test::issReal("").string();
-    generateSynthDataset(o, dir);
-    query = readSequence(dir / "iva_kibo_trans", {.require_groundtruth = true});
-    SequenceSource src;
-    src.dir = dir / kMapSequenceName;
-    map = buildMap(loadMapSequence(src), MapBuildOptions{}).map;
-  }
-  ~HeavyFixture() {
-    if (!std::getenv("SEMLOC_KEEP_TEST_DIRS")) std::filesystem::remove_all(dir);
-  }
-};
-
-HeavyFixture& heavy() {
-  static HeavyFixture f;
+    return o;
+  }());
   return f;
 }
 
@@ -58,7 +33,7 @@ LocalizationSummary runMode(LocalizationMode mode) {
   LocalizerOptions o;
   o.mode = mode;
   const Localizer loc(heavy().map, o);
-  const auto& q = heavy().query;
+  const auto& q = heavy().queries.front();
   return summarize(localizeSequence(loc, q, q.detections ? &*q.detections : nullptr, 2));
 }
 
@@ -66,7 +41,7 @@ TEST(LocalizationHeavyChanges, BaselineIsConfidentlyWrongAndSemanticModesLessSo)
   // With procedural wall textures (no shared data) the same scene does not fool the baseline
   // (0 confidently wrong of 10 when written): the look-alike walls need the real ISS textures.
   SEMLOC_REQUIRE_SHARED();
-  ASSERT_TRUE(heavy().query.detections.has_value());
+  ASSERT_TRUE(heavy().queries.front().detections.has_value());
   const LocalizationSummary base = runMode(LocalizationMode::kBaseline);
   SCOPED_TRACE("baseline: " + base.toText());
   ASSERT_EQ(base.with_groundtruth, kQueryFrames);

@@ -21,6 +21,7 @@
 #include "semloc/synth/generator.h"
 #include "semloc/util/error.h"
 #include "support/cli.h"
+#include "support/survey_near.h"
 #include "support/test_paths.h"
 
 namespace semloc {
@@ -56,18 +57,7 @@ struct LocalizationFixture {
     SequenceSource src;
     src.dir = dir / kMapSequenceName;
     MapSequence seq = loadMapSequence(src);
-    std::vector<SequenceImage> kept;
-    for (const auto& im : seq.images) {
-      bool near = false;
-      for (const auto& q : query.frames) {
-        const Rigid3& Tq = *q.T_world_cam;
-        const double d = (Tq.translation() - im.T_world_cam.translation()).norm();
-        const double axis_deg = angleBetweenDeg(Tq.linear().col(2), im.T_world_cam.linear().col(2));
-        near = near || (d < 1.2 && axis_deg < 50);
-      }
-      if (near) kept.push_back(im);
-    }
-    seq.images = kept;
+    seq.images = test::surveyImagesNear(seq.images, query, 1.2, 50);
     MapBuildOptions mo;
     map = buildMap(seq, mo).map;
     map_path = dir / "td_yaw.map";

@@ -3,16 +3,9 @@
 // within 0.3 m and 5 deg in `baseline` and in `semantic-fallback`, median position error < 3 cm
 // and median rotation error < 0.5 deg. Fewer query frames than the demo (cost), same scene.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <cstdlib>
-#include <filesystem>
-
-#include "semloc/io/dataset.h"
 #include "semloc/localization/sequence_localizer.h"
-#include "semloc/map/map_builder.h"
-#include "semloc/map/sparse_map.h"
-#include "semloc/synth/generator.h"
+#include "support/synth_map_fixture.h"
 #include "support/test_paths.h"
 
 namespace semloc {
@@ -20,35 +13,16 @@ namespace {
 
 constexpr int kQueryFrames = 10;
 
-struct NoChangeFixture {
-  std::filesystem::path dir;
-  SparseMap map;
-  std::vector<SequenceData> queries;
-
-  NoChangeFixture() {
-    dir = std::filesystem::temp_directory_path() /
-          ("semloc_nochange_fixture_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir);
+const test::SynthMapFixture& noChange() {
+  static const test::SynthMapFixture f("nochange", [] {
     SynthOptions o;
     o.sequences = {"td_yaw", "iva_kibo_trans"};
     o.frames = kQueryFrames;
     o.changes = ChangeLevel::kNone;
     o.stats_frames = 0;
     o.texture_dir = test::issReal("").string();
-    generateSynthDataset(o, dir);
-    for (const auto& s : o.sequences)
-      queries.push_back(readSequence(dir / s, {.require_groundtruth = true}));
-    SequenceSource src;
-    src.dir = dir / kMapSequenceName;
-    map = buildMap(loadMapSequence(src), MapBuildOptions{}).map;
-  }
-  ~NoChangeFixture() {
-    if (!std::getenv("SEMLOC_KEEP_TEST_DIRS")) std::filesystem::remove_all(dir);
-  }
-};
-
-NoChangeFixture& noChange() {
-  static NoChangeFixture f;
+    return o;
+  }());
   return f;
 }
 

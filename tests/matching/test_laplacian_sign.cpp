@@ -12,6 +12,7 @@
 #include "semloc/matching/matcher.h"
 #include "semloc/pipeline/two_view.h"
 #include "semloc/util/error.h"
+#include "support/hugin_pair.h"
 #include "support/test_paths.h"
 
 namespace semloc {
@@ -110,38 +111,22 @@ TEST(FrameMatcher, SignsOnlyForSurf) {
 // convex hull of the Hugin control points agree with their homography (>= 85%).
 TEST(TwoViewReal, SurfMatchesKeepTheLaplacianSignAndAgreeWithHugin) {
   SEMLOC_REQUIRE_SHARED();
-  const auto project = readHuginProject(test::issReal("m0000182-m0000210.pto"));
-  std::vector<cv::Point2f> p0, p1;
-  for (const auto& cp : project.control_points) {
-    p0.emplace_back(cp.p0);
-    p1.emplace_back(cp.p1);
-  }
-  const cv::Mat H = cv::findHomography(p0, p1, 0);
-  ASSERT_FALSE(H.empty());
-  std::vector<cv::Point2f> hull;
-  cv::convexHull(p0, hull);
-  TwoViewImage a, b;
-  a.gray = loadGray(test::issReal(project.images[0]));
-  b.gray = loadGray(test::issReal(project.images[1]));
-  a.camera = b.camera = assumedCamera(a.gray.size());
+  const test::HuginPair pair = test::loadHuginPair();
+  ASSERT_FALSE(pair.H.empty());
+  const TwoViewImage& a = pair.a;
+  const TwoViewImage& b = pair.b;
   TwoViewOptions o;
   o.mode = TwoViewMode::kBaseline;
   o.extractor.name = "surf";
   o.matcher.ratio = 0.7;
   auto agreement = [&](const TwoViewResult& r, int* inside, int* opposite) {
-    int agree = 0;
-    *inside = *opposite = 0;
-    for (const auto& m : r.matches) {
-      const auto& k0 = r.features0.keypoints[m.queryIdx];
-      const auto& k1 = r.features1.keypoints[m.trainIdx];
-      *opposite += (k0.class_id < 0) != (k1.class_id < 0);
-      if (cv::pointPolygonTest(hull, k0.pt, false) < 0) continue;
-      ++*inside;
-      std::vector<cv::Point2f> src = {k0.pt}, dst;
-      cv::perspectiveTransform(src, dst, H);
-      agree += cv::norm(dst[0] - k1.pt) < 8.0;
-    }
-    return *inside ? static_cast<double>(agree) / *inside : 0.0;
+    *opposite = 0;
+    for (const auto& m : r.matches)
+      *opposite += (r.features0.keypoints[m.queryIdx].class_id < 0) !=
+                   (r.features1.keypoints[m.trainIdx].class_id < 0);
+    const auto g = pair.agreement(r);
+    *inside = g.inside;
+    return g.share();
   };
   int inside = 0, opposite = 0;
   const TwoViewResult r = runTwoView(a, b, ClassSet::defaultIss(), o);

@@ -16,6 +16,7 @@
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
 #include "support/cli.h"
+#include "support/survey_near.h"
 #include "support/test_paths.h"
 
 namespace semloc {
@@ -50,18 +51,7 @@ struct RelposeFixture {
     src.dir = dir / "data" / kMapSequenceName;
     MapSequence seq = loadMapSequence(src);
     const SequenceData query = readSequence(dir / "data" / "td_yaw", {.require_groundtruth = true});
-    std::vector<SequenceImage> kept;
-    for (const auto& im : seq.images) {
-      bool near = false;
-      for (const auto& q : query.frames) {
-        const Rigid3& Tq = *q.T_world_cam;
-        const double d = (Tq.translation() - im.T_world_cam.translation()).norm();
-        const double axis = angleBetweenDeg(Tq.linear().col(2), im.T_world_cam.linear().col(2));
-        near = near || (d < 1.5 && axis < 50);
-      }
-      if (near) kept.push_back(im);
-    }
-    seq.images = kept;
+    seq.images = test::surveyImagesNear(seq.images, query, 1.5, 50);
     map = buildMap(seq, MapBuildOptions{}).map;
     map_path = dir / "full.map";
     saveMap(map_path, map);

@@ -7,6 +7,7 @@
 #include "semloc/io/hugin_pto.h"
 #include "semloc/io/image.h"
 #include "semloc/pipeline/two_view.h"
+#include "support/hugin_pair.h"
 #include "support/test_paths.h"
 
 namespace semloc {
@@ -16,38 +17,17 @@ namespace {
 // points agree with the homography fitted to them.
 TEST(TwoViewReal, SiftBaselineMatchesAgreeWithHuginHomography) {
   SEMLOC_REQUIRE_SHARED();
-  const auto project = readHuginProject(test::issReal("m0000182-m0000210.pto"));
-  ASSERT_EQ(project.images.size(), 2u);
-  ASSERT_GE(project.control_points.size(), 10u);
-  std::vector<cv::Point2f> p0, p1;
-  for (const auto& cp : project.control_points) {
-    p0.emplace_back(cp.p0);
-    p1.emplace_back(cp.p1);
-  }
-  const cv::Mat H = cv::findHomography(p0, p1, 0);
-  ASSERT_FALSE(H.empty());
-  std::vector<cv::Point2f> hull;
-  cv::convexHull(p0, hull);
-
-  TwoViewImage a, b;
-  a.gray = loadGray(test::issReal(project.images[0]));
-  b.gray = loadGray(test::issReal(project.images[1]));
-  a.camera = b.camera = assumedCamera(a.gray.size());
+  const test::HuginPair pair = test::loadHuginPair();
+  ASSERT_EQ(pair.project.images.size(), 2u);
+  ASSERT_GE(pair.project.control_points.size(), 10u);
+  ASSERT_FALSE(pair.H.empty());
   TwoViewOptions o;
   o.mode = TwoViewMode::kBaseline;
   o.extractor.name = "sift";
-  const TwoViewResult r = runTwoView(a, b, ClassSet::defaultIss(), o);
+  const TwoViewResult r = runTwoView(pair.a, pair.b, ClassSet::defaultIss(), o);
   ASSERT_GT(r.matches.size(), 100u);
 
-  int inside = 0, agree = 0;
-  for (const auto& m : r.matches) {
-    const cv::Point2f q0 = r.features0.keypoints[m.queryIdx].pt;
-    if (cv::pointPolygonTest(hull, q0, false) < 0) continue;
-    ++inside;
-    std::vector<cv::Point2f> src = {q0}, dst;
-    cv::perspectiveTransform(src, dst, H);
-    agree += cv::norm(dst[0] - r.features1.keypoints[m.trainIdx].pt) < 8.0;
-  }
+  const auto [inside, agree] = pair.agreement(r);
   ASSERT_GT(inside, 50);
   const double share = static_cast<double>(agree) / inside;
   RecordProperty("agree_share", std::to_string(share));
