@@ -67,6 +67,31 @@ SurfDescriber::SurfDescriber(bool extended, bool upright, PatchSampling sampling
         ori_points_.emplace_back(i, j);
         ori_weights_.push_back(g[i + kOriRadius] * g[j + kOriRadius]);
       }
+  // Window a holds the bins b with circular |b - a| < kOriWindow / 2: [a - half + 1, a + half].
+  // Each window start and each end + 1 is a group boundary; between two boundaries, every
+  // window holds all bins of the group or none, so a window is a run of whole groups.
+  constexpr int kHalf = kOriWindow / 2;
+  auto wrap = [](int b) { return ((b % 360) + 360) % 360; };
+  std::vector<bool> boundary(360, false);
+  for (int a = 0; a < 360; a += kOriStep) {
+    boundary[wrap(a - kHalf + 1)] = true;
+    boundary[wrap(a + kHalf)] = true;
+  }
+  int first = 0;
+  while (!boundary[first]) ++first;
+  ori_group_.assign(360, 0);
+  int group = -1;
+  for (int k = 0; k < 360; ++k) {
+    const int b = wrap(first + k);
+    if (boundary[b]) ++group;
+    ori_group_[b] = static_cast<uint8_t>(group);
+  }
+  ori_groups_ = group + 1;
+  for (int a = 0; a < 360; a += kOriStep) {
+    const int lo = ori_group_[wrap(a - kHalf + 1)];
+    const int end = ori_group_[wrap(a + kHalf)];  // the first group after the window
+    ori_windows_.emplace_back(lo, ((end - lo) % ori_groups_ + ori_groups_) % ori_groups_);
+  }
   const auto d = gaussian(kPatch, kDescSigma);
   for (int i = 0; i < kPatch; ++i)
     for (int j = 0; j < kPatch; ++j) desc_weights_[i * kPatch + j] = d[i] * d[j];
@@ -83,19 +108,28 @@ bool SurfDescriber::orient(const IntegralImage& integral, cv::KeyPoint& kp) cons
   const int half = wav / 2;
   const float w = 1.f / static_cast<float>(half * wav);
   const float corner = static_cast<float>(wav - 1) / 2;
+  // The sample points' columns and rows (the disc's points share 13 of each).
+  constexpr int kSide = 2 * kOriRadius + 1;
+  int xs[kSide], ys[kSide];
+  bool x_ok[kSide], y_ok[kSide];
+  for (int t = 0; t < kSide; ++t) {
+    const float d = static_cast<float>(t - kOriRadius) * s - corner;
+    xs[t] = cvRound(kp.pt.x + d);
+    ys[t] = cvRound(kp.pt.y + d);
+    x_ok[t] = xs[t] >= 0 && xs[t] < integral.cols() + 1 - wav;
+    y_ok[t] = ys[t] >= 0 && ys[t] < integral.rows() + 1 - wav;
+  }
   const int n = static_cast<int>(ori_points_.size());
   float X[256], Y[256];
-  int bin[256];
+  int group[256];
   int m = 0;
   const int stride = integral.stride();
   for (int k = 0; k < n; ++k) {
-    const int x = cvRound(kp.pt.x + static_cast<float>(ori_points_[k].x) * s - corner);
-    const int y = cvRound(kp.pt.y + static_cast<float>(ori_points_[k].y) * s - corner);
-    if (y < 0 || y >= integral.rows() + 1 - wav || x < 0 || x >= integral.cols() + 1 - wav)
-      continue;
+    const int tx = ori_points_[k].x + kOriRadius, ty = ori_points_[k].y + kOriRadius;
+    if (!x_ok[tx] || !y_ok[ty]) continue;
     // Both wavelets from the 8 table values at rows and columns 0, half, wav (not the centre):
     // dx = right half - left half, dy = top half - bottom half.
-    const int32_t* p0 = integral.at(y, x);
+    const int32_t* p0 = integral.at(ys[ty], xs[tx]);
     const int32_t* ph = p0 + static_cast<ptrdiff_t>(half) * stride;
     const int32_t* pw = p0 + static_cast<ptrdiff_t>(wav) * stride;
     const int32_t s00 = p0[0], s0h = p0[half], s0w = p0[wav];
@@ -105,36 +139,33 @@ bool SurfDescriber::orient(const IntegralImage& integral, cv::KeyPoint& kp) cons
     const float vy = static_cast<float>(2 * shw - 2 * sh0 - s0w + s00 - sww + sw0) * w;
     X[m] = vx * ori_weights_[k];
     Y[m] = vy * ori_weights_[k];
-    bin[m] = cvRound(fastDegrees(Y[m], X[m]));
+    const int bin = cvRound(fastDegrees(Y[m], X[m]));  // 0..360, 360 is 0
+    group[m] = ori_group_[bin == 360 ? 0 : bin];
     ++m;
   }
   if (m == 0) return false;
-  // Sums per integer degree (0..360), then each 60-degree window (|bin - a| < 30, wrapping)
-  // from prefix sums.
-  float hx[362] = {}, hy[362] = {};
+  // Sums per group, their prefix sums, then each window's from two (or, wrapping, three).
+  float hx[256 + 1] = {}, hy[256 + 1] = {};
+  const int ng = ori_groups_;
   for (int k = 0; k < m; ++k) {
-    hx[bin[k] + 1] += X[k];
-    hy[bin[k] + 1] += Y[k];
+    hx[group[k] + 1] += X[k];
+    hy[group[k] + 1] += Y[k];
   }
-  for (int b = 1; b < 362; ++b) {
+  for (int b = 1; b <= ng; ++b) {
     hx[b] += hx[b - 1];
     hy[b] += hy[b - 1];
   }
-  // Sum of bins [lo, hi] (clipped to 0..360).
-  auto range = [&](int lo, int hi, float* sx, float* sy) {
-    lo = std::max(lo, 0);
-    hi = std::min(hi, 360);
-    if (hi < lo) return;
-    *sx += hx[hi + 1] - hx[lo];
-    *sy += hy[hi + 1] - hy[lo];
-  };
-  constexpr int kHalf = kOriWindow / 2;
   float best_x = 0, best_y = 0, best_mod = 0;
-  for (int a = 0; a < 360; a += kOriStep) {
-    float sx = 0, sy = 0;
-    range(a - kHalf + 1, a + kHalf - 1, &sx, &sy);
-    range(a + 360 - kHalf + 1, 360, &sx, &sy);  // d > 330 above
-    range(0, a - 360 + kHalf - 1, &sx, &sy);    // d > 330 below
+  for (const auto& [lo, count] : ori_windows_) {
+    const int hi = lo + count;
+    float sx, sy;
+    if (hi <= ng) {
+      sx = hx[hi] - hx[lo];
+      sy = hy[hi] - hy[lo];
+    } else {
+      sx = (hx[ng] - hx[lo]) + hx[hi - ng];
+      sy = (hy[ng] - hy[lo]) + hy[hi - ng];
+    }
     const float mod = sx * sx + sy * sy;
     if (mod > best_mod) {
       best_mod = mod;

@@ -50,6 +50,11 @@ class SurfDescriber {
   PatchSampling sampling_;
   std::vector<cv::Point> ori_points_;  // disc of radius 6
   std::vector<float> ori_weights_;
+  // The sliding window over whole-degree angle bins, by groups of consecutive bins that every
+  // window holds whole: the group of each bin, and each window's first group and group count.
+  std::vector<uint8_t> ori_group_;  // 360 bins
+  std::vector<std::pair<int, int>> ori_windows_;
+  int ori_groups_ = 0;
   float desc_weights_[20 * 20];
 };
 

@@ -14,7 +14,7 @@ inline bool above3(float v, const float* r) { return v > r[-1] && v > r[0] && v 
 }  // namespace
 
 std::vector<Extremum> findExtrema(const HessianPyramid& pyramid, float threshold,
-                                  const cv::Mat& mask, const std::vector<RowRuns>* runs) {
+                                  const std::vector<OctaveCells>* cells) {
   std::vector<Extremum> out;
   const ScaleSpaceLayout& lay = pyramid.layout;
   for (int o = 0; o < lay.octaves; ++o) {
@@ -34,32 +34,19 @@ std::vector<Extremum> findExtrema(const HessianPyramid& pyramid, float threshold
         const float* a0 = above.row(i - 1);
         const float* a1 = above.row(i);
         const float* a2 = above.row(i + 1);
-        const uint8_t* mrow = nullptr;
-        if (!mask.empty()) {
-          const int y = std::clamp(static_cast<int>(std::floor(pyramid.centre(o, i) + 0.5f)), 0,
-                                   mask.rows - 1);
-          mrow = mask.ptr<uint8_t>(y);
-        }
         auto visit = [&](int j) {
           const float v = m1[j];
-          if (!(v > threshold)) return;
-          if (mrow) {
-            // Outside the mask the neighbours may not have been computed: test it first.
-            const int x = std::clamp(static_cast<int>(std::floor(pyramid.centre(o, j) + 0.5f)), 0,
-                                     mask.cols - 1);
-            if (!mrow[x]) return;
-          }
           if (!(v > m1[j - 1] && v > m1[j + 1] && above3(v, m0 + j) && above3(v, m2 + j))) return;
           if (!(above3(v, b0 + j) && above3(v, b1 + j) && above3(v, b2 + j) && above3(v, a0 + j) &&
                 above3(v, a1 + j) && above3(v, a2 + j)))
             return;
           out.push_back({v, o, l, i, j});
         };
-        if (runs && mrow) {
-          for (const auto& [b, e] : (*runs)[o][i])
-            for (int j = std::max(b, margin); j < std::min(e, mid.cols - margin); ++j) visit(j);
-        } else if (!runs) {
-          for (int j = margin; j < mid.cols - margin; ++j) visit(j);
+        if (cells) {
+          for (const auto& [b, e] : (*cells)[o].candidates.row(i))
+            forEachAbove(m1, std::max(b, margin), std::min(e, mid.cols - margin), threshold, visit);
+        } else {
+          forEachAbove(m1, margin, mid.cols - margin, threshold, visit);
         }
       }
     }

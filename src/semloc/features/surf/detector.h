@@ -14,13 +14,12 @@ struct Extremum {
   int i = 0, j = 0;           // grid cell
 };
 
-// All strict 3x3x3 maxima with det > threshold, whose centre pixel lies inside `mask` when one
-// is given (CV_8U, non-zero = allowed). Sorted by decreasing response (ties: octave, layer,
-// row, column), so the result is deterministic.
-// With a mask, `runs` must be the maskRuns() the pyramid was computed with.
+// All strict 3x3x3 maxima with det > threshold; with `cells` (the maskCells() the pyramid was
+// computed with), only those at candidate cells: whose centre pixel lies inside the mask.
+// Sorted by decreasing response (ties: octave, layer, row, column), so the result is
+// deterministic.
 std::vector<Extremum> findExtrema(const HessianPyramid& pyramid, float threshold,
-                                  const cv::Mat& mask = cv::Mat(),
-                                  const std::vector<RowRuns>* runs = nullptr);
+                                  const std::vector<OctaveCells>* cells = nullptr);
 
 // Interpolates an extremum in x, y and scale by fitting a 3D quadratic to its neighbourhood
 // (Brown and Lowe 2002, as Bay et al. sec. 3.3); fills a keypoint in OpenCV's convention:

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace semloc::surf {
@@ -71,6 +72,7 @@ void detRowDecimated(const int32_t* const* q, int count, const HessianFilter& f,
 struct DecimatedTable {
   std::vector<int32_t> data;
   int step = 1, rows = 0, cols = 0;  // rows of the table; columns per phase
+  int ii_cols1_ = 0;                 // columns of the integral table
 
   // Fills the table rows [y_lo, y_hi) and columns [x_lo, x_hi) (the rest is left stale).
   void build(const IntegralImage& ii, int s, int y_lo, int y_hi, int x_lo, int x_hi) {
@@ -82,15 +84,30 @@ struct DecimatedTable {
     y_hi = std::min(y_hi, rows);
     x_lo = std::max(x_lo, 0);
     x_hi = std::min(x_hi, ii.cols() + 1);
+    ii_cols1_ = ii.cols() + 1;
     for (int y = y_lo; y < y_hi; ++y) {
-      const int32_t* src = ii.at(y, 0);
-      for (int ph = 0; ph < s; ++ph) {
-        int32_t* dst = data.data() + (static_cast<size_t>(ph) * rows + y) * cols;
-        const int k0 = (x_lo + s - 1 - ph) / s;  // first k with ph + k s >= x_lo
-        for (int k = std::max(k0, 0), x = ph + std::max(k0, 0) * s; x < x_hi; ++k, x += s)
-          dst[k] = src[x];
-      }
+      if (s == 2)
+        deinterleaveRow<2>(ii.at(y, 0), y, x_lo, x_hi);
+      else if (s == 4)
+        deinterleaveRow<4>(ii.at(y, 0), y, x_lo, x_hi);
+      else
+        deinterleaveRow<0>(ii.at(y, 0), y, x_lo, x_hi);
     }
+  }
+  // Table row y, columns [x_lo, x_hi) of every phase, from integral row src (kStep: the step
+  // when known at compile time, so the loads vectorise; 0 = step).
+  template <int kStep>
+  void deinterleaveRow(const int32_t* src, int y, int x_lo, int x_hi) {
+    const int s = kStep > 0 ? kStep : step;
+    const int k_lo = x_lo / s, k_hi = (x_hi + s - 1) / s;  // whole groups of s columns
+    int32_t* dst[8];
+    for (int ph = 0; ph < s; ++ph)
+      dst[ph] = data.data() + (static_cast<size_t>(ph) * rows + y) * cols;
+    const int k_full = std::min(k_hi, (ii_cols1_) / s);  // groups lying wholly inside the row
+    for (int k = k_lo; k < k_full; ++k)
+      for (int ph = 0; ph < s; ++ph) dst[ph][k] = src[k * s + ph];
+    for (int k = std::max(k_full, k_lo); k < k_hi; ++k)
+      for (int ph = 0; ph < s && k * s + ph < ii_cols1_; ++ph) dst[ph][k] = src[k * s + ph];
   }
   const int32_t* at(int y, int x) const {
     return data.data() + (static_cast<size_t>(x % step) * rows + y) * cols + x / step;
@@ -147,94 +164,159 @@ int extremumMargin(const HessianPyramid& pyramid, int octave, int layer) {
   return (above.size / 2) / above.step + 1;
 }
 
-std::vector<RowRuns> maskRuns(const ScaleSpaceLayout& layout, const cv::Mat& mask) {
-  std::vector<RowRuns> out(layout.octaves);
+void pyramidGeometry(const ScaleSpaceLayout& layout, HessianPyramid* pyramid) {
+  pyramid->layout = layout;
+  pyramid->layers.resize(static_cast<size_t>(layout.octaves) * layout.layersPerOctave());
+  pyramid->offsets.resize(layout.octaves);
   for (int o = 0; o < layout.octaves; ++o) {
     const int step = ScaleSpaceLayout::step(o);
-    const int rows = mask.rows / step, cols = mask.cols / step;
     const int s0 = ScaleSpaceLayout::filterSize(o, 0);
-    const float offset = (s0 - 1) * 0.5f - static_cast<float>(step * ((s0 / 2) / step));
+    pyramid->offsets[o] = (s0 - 1) * 0.5f - static_cast<float>(step * ((s0 / 2) / step));
+  }
+}
+
+int cellPixel(const HessianPyramid& pyramid, int octave, int index, int extent) {
+  return std::clamp(static_cast<int>(std::floor(pyramid.centre(octave, index) + 0.5f)), 0,
+                    extent - 1);
+}
+
+namespace {
+
+// Appends the [begin, end) runs of non-zero bytes of m[0, n) to *out, skipping 8 bytes at a
+// time inside long runs of zeros or of non-zeros.
+void byteRuns(const uint8_t* m, int n, std::vector<std::pair<int, int>>* out) {
+  constexpr uint64_t kOnes = 0x0101010101010101ull, kHigh = 0x8080808080808080ull;
+  auto word = [m](int x) {
+    uint64_t w;
+    std::memcpy(&w, m + x, sizeof w);
+    return w;
+  };
+  auto has_zero_byte = [](uint64_t w) { return ((w - kOnes) & ~w & kHigh) != 0; };
+  int x = 0;
+  while (x < n) {
+    while (x + 8 <= n && word(x) == 0) x += 8;
+    while (x < n && m[x] == 0) ++x;
+    if (x == n) break;
+    const int begin = x;
+    while (x + 8 <= n && !has_zero_byte(word(x))) x += 8;
+    while (x < n && m[x] != 0) ++x;
+    out->emplace_back(begin, x);
+  }
+}
+
+}  // namespace
+
+std::vector<OctaveCells> maskCells(const HessianPyramid& pyramid, const cv::Mat& mask) {
+  const ScaleSpaceLayout& layout = pyramid.layout;
+  const int height = mask.rows, width = mask.cols;
+  // The runs of every mask row.
+  CellRuns pixels;
+  pixels.first.resize(static_cast<size_t>(height) + 1, 0);
+  for (int y = 0; y < height; ++y) {
+    const uint8_t* m = mask.ptr<uint8_t>(y);
+    if (y > 0 && std::memcmp(m, mask.ptr<uint8_t>(y - 1), static_cast<size_t>(width)) == 0) {
+      // The same bytes as the row above (most rows of a mask made of boxes): the same runs.
+      for (int k = pixels.first[y - 1]; k < pixels.first[y]; ++k) {
+        const auto run = pixels.runs[k];
+        pixels.runs.push_back(run);
+      }
+    } else {
+      byteRuns(m, width, &pixels.runs);
+    }
+    pixels.first[y + 1] = static_cast<int>(pixels.runs.size());
+  }
+  std::vector<OctaveCells> out(layout.octaves);
+  std::vector<int> first_cell(static_cast<size_t>(width) + 1);
+  std::vector<std::pair<int, int>> near;
+  for (int o = 0; o < layout.octaves; ++o) {
+    const int step = ScaleSpaceLayout::step(o);
+    const int rows = height / step, cols = width / step;
+    // The margin of the first middle layer (the smallest of all middle layers).
     const int margin = (ScaleSpaceLayout::filterSize(o, 2) / 2) / step + 1;
-    // Candidate cells: centre pixel inside the mask (and inside the extremum margin).
-    std::vector<uint8_t> cand(static_cast<size_t>(rows) * cols, 0);
-    std::vector<int> px(cols);
-    for (int j = 0; j < cols; ++j)
-      px[j] = std::clamp(static_cast<int>(std::floor(step * j + offset + 0.5f)), 0, mask.cols - 1);
-    for (int i = margin; i < rows - margin; ++i) {
-      const int y =
-          std::clamp(static_cast<int>(std::floor(step * i + offset + 0.5f)), 0, mask.rows - 1);
-      const uint8_t* m = mask.ptr<uint8_t>(y);
-      uint8_t* c = cand.data() + static_cast<size_t>(i) * cols;
-      if (step == 1) {
-        for (int j = margin; j < cols - margin; ++j) c[j] = m[j] != 0;
-      } else {
-        for (int j = margin; j < cols - margin; ++j) c[j] = m[px[j]] != 0;
-      }
+    // first_cell[x]: the first cell whose pixel is >= x (cols when none); pixels grow with the
+    // cell index, so the cells of a pixel run [a, b) are [first_cell[a], first_cell[b]).
+    for (int x = 0, j = 0; x <= width; ++x) {
+      while (j < cols && cellPixel(pyramid, o, j, width) < x) ++j;
+      first_cell[x] = j;
     }
-    // Needed cells: candidates dilated by one cell (rows OR-ed, then runs widened by one).
-    RowRuns runs(rows);
-    std::vector<uint8_t> any(cols);
-    for (int i = 1; i + 1 < rows; ++i) {
-      const uint8_t* c0 = cand.data() + static_cast<size_t>(i - 1) * cols;
-      const uint8_t* c1 = c0 + cols;
-      const uint8_t* c2 = c1 + cols;
-      for (int j = 0; j < cols; ++j) any[j] = c0[j] | c1[j] | c2[j];
-      auto& r = runs[i];
-      for (int j = 0; j < cols;) {
-        if (!any[j]) {
-          ++j;
-          continue;
+    CellRuns& cand = out[o].candidates;
+    cand.first.assign(static_cast<size_t>(rows) + 1, 0);
+    for (int i = 0; i < rows; ++i) {
+      if (i >= margin && i < rows - margin) {
+        const size_t row_start = cand.runs.size();
+        for (const auto& [a, b] : pixels.row(cellPixel(pyramid, o, i, height))) {
+          const int begin = std::max(first_cell[a], margin);
+          const int end = std::min(first_cell[b], cols - margin);
+          if (end <= begin) continue;
+          // Pixel runs apart by less than a step give touching cell runs: join them.
+          if (cand.runs.size() > row_start && cand.runs.back().second == begin)
+            cand.runs.back().second = end;
+          else
+            cand.runs.emplace_back(begin, end);
         }
-        int e = j;
-        while (e < cols && any[e]) ++e;
-        const int b = std::max(j - 1, 0), end = std::min(e + 1, cols);
-        if (!r.empty() && r.back().second >= b)
-          r.back().second = end;
-        else
-          r.emplace_back(b, end);
-        j = e;
       }
+      cand.first[i + 1] = static_cast<int>(cand.runs.size());
     }
-    out[o] = std::move(runs);
+    // Needed: the candidates of rows i - 1 .. i + 1, each run widened by one cell, merged.
+    CellRuns& need = out[o].needed;
+    need.first.assign(static_cast<size_t>(rows) + 1, 0);
+    for (int i = 0; i < rows; ++i) {
+      near.clear();
+      for (int k = std::max(i - 1, 0); k <= std::min(i + 1, rows - 1); ++k)
+        for (const auto& [b, e] : cand.row(k))
+          near.emplace_back(std::max(b - 1, 0), std::min(e + 1, cols));
+      std::sort(near.begin(), near.end());
+      const size_t row_start = need.runs.size();
+      for (const auto& r : near) {
+        if (need.runs.size() > row_start && r.first <= need.runs.back().second)
+          need.runs.back().second = std::max(need.runs.back().second, r.second);
+        else
+          need.runs.push_back(r);
+      }
+      need.first[i + 1] = static_cast<int>(need.runs.size());
+    }
   }
   return out;
 }
 
 void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layout,
-                    const std::vector<RowRuns>* runs, HessianPyramid* out, bool outer) {
+                    const std::vector<OctaveCells>* cells, HessianPyramid* out, bool outer) {
   HessianPyramid& pyr = *out;
-  pyr.layout = layout;
-  pyr.layers.resize(static_cast<size_t>(layout.octaves) * layout.layersPerOctave());
-  pyr.offsets.resize(layout.octaves);
+  pyramidGeometry(layout, &pyr);
   for (int o = 0; o < layout.octaves; ++o) {
     const int step = ScaleSpaceLayout::step(o);
-    const int s0 = ScaleSpaceLayout::filterSize(o, 0);
-    pyr.offsets[o] = (s0 - 1) * 0.5f - static_cast<float>(step * ((s0 / 2) / step));
-    const RowRuns* octave_runs = runs && !(*runs)[o].empty() ? &(*runs)[o] : nullptr;
-    const bool masked = runs != nullptr;
+    const CellRuns* need = cells && !(*cells)[o].needed.empty() ? &(*cells)[o].needed : nullptr;
+    const bool masked = cells != nullptr;
     DecimatedTable& dec = decimatedStorage();
     // Octaves 1 and 2 read column-decimated tables (vectorised rows); the coarser ones have too
     // few cells to pay for building them.
     const bool decimate = step > 1 && step <= 4;
-    if (decimate && (!masked || octave_runs)) {
-      // The part of the table the octave's cells can read: their bounding box, grown by the
-      // largest filter.
-      const int reach = ScaleSpaceLayout::filterSize(o, layout.layers + 1) + step;
+    if (decimate && (!masked || need)) {
+      // The bounding box of the cells to compute, then the part of the table their filters
+      // read: cell i of a layer of side S reads rows step (i - first) .. step (i - first) + S.
       int i_lo = 0, i_hi = integral.rows() / step, j_lo = 0, j_hi = integral.cols() / step;
-      if (octave_runs) {
+      if (need) {
         i_lo = j_lo = std::numeric_limits<int>::max();
         i_hi = j_hi = -1;
-        for (int i = 0; i < static_cast<int>(octave_runs->size()); ++i)
-          for (const auto& [b, e] : (*octave_runs)[i]) {
-            i_lo = std::min(i_lo, i);
-            i_hi = std::max(i_hi, i + 1);
-            j_lo = std::min(j_lo, b);
-            j_hi = std::max(j_hi, e);
-          }
+        for (int i = 0; i < need->rows(); ++i) {
+          const auto runs = need->row(i);
+          if (runs.empty()) continue;
+          i_lo = std::min(i_lo, i);
+          i_hi = i + 1;
+          j_lo = std::min(j_lo, runs.front().first);
+          j_hi = std::max(j_hi, runs.back().second);
+        }
       }
-      if (i_hi > i_lo)
-        dec.build(integral, step, step * i_lo - reach, step * i_hi + reach, step * j_lo - reach,
-                  step * j_hi + reach);
+      int y_lo = std::numeric_limits<int>::max(), y_hi = 0;
+      int x_lo = std::numeric_limits<int>::max(), x_hi = 0;
+      for (int l = 0; l < layout.layersPerOctave(); ++l) {
+        const int size = ScaleSpaceLayout::filterSize(o, l), first = (size / 2) / step;
+        y_lo = std::min(y_lo, step * (i_lo - first));
+        y_hi = std::max(y_hi, step * (i_hi - 1 - first) + size + 1);
+        x_lo = std::min(x_lo, step * (j_lo - first));
+        x_hi = std::max(x_hi, step * (j_hi - 1 - first) + size + 1);
+      }
+      if (i_hi > i_lo) dec.build(integral, step, y_lo, y_hi, x_lo, x_hi);
     }
     for (int l = 0; l < layout.layersPerOctave(); ++l) {
       HessianLayer& L = pyr.layers[static_cast<size_t>(o) * layout.layersPerOctave() + l];
@@ -260,7 +342,7 @@ void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layou
           }
         }
       }
-      if (masked && !octave_runs) continue;  // nothing of this octave is needed
+      if (masked && !need) continue;  // nothing of this octave is needed
       const HessianFilter filter(L.size, integral.stride());
       auto compute = [&](int i, int b, int e) {
         b = std::max(b, first);
@@ -279,8 +361,8 @@ void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layou
         }
       };
       for (int i = first; i < first + nr; ++i) {
-        if (octave_runs) {
-          for (const auto& [b, e] : (*octave_runs)[i]) compute(i, b, e);
+        if (need) {
+          for (const auto& [b, e] : need->row(i)) compute(i, b, e);
         } else {
           compute(i, first, first + nc);
         }
@@ -290,7 +372,7 @@ void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layou
 }
 
 void completeOuterLayers(HessianPyramid* pyramid, const IntegralImage& integral, float threshold,
-                         const cv::Mat& mask, const std::vector<RowRuns>* runs) {
+                         const std::vector<OctaveCells>* cells) {
   const ScaleSpaceLayout& lay = pyramid->layout;
   for (int o = 0; o < lay.octaves; ++o) {
     for (int l : {1, lay.layers}) {
@@ -311,19 +393,8 @@ void completeOuterLayers(HessianPyramid* pyramid, const IntegralImage& integral,
           const float* m0 = mid.row(i - 1);
           const float* m1 = mid.row(i);
           const float* m2 = mid.row(i + 1);
-          const uint8_t* mrow = nullptr;
-          if (!mask.empty()) {
-            const int y = std::clamp(static_cast<int>(std::floor(pyramid->centre(o, i) + 0.5f)), 0,
-                                     mask.rows - 1);
-            mrow = mask.ptr<uint8_t>(y);
-          }
           auto visit = [&](int j) {
             const float v = m1[j];
-            if (mrow) {
-              const int x = std::clamp(static_cast<int>(std::floor(pyramid->centre(o, j) + 0.5f)),
-                                       0, mask.cols - 1);
-              if (!mrow[x]) return;
-            }
             if (!(v > m1[j - 1] && v > m1[j + 1] && v > m0[j - 1] && v > m0[j] && v > m0[j + 1] &&
                   v > m2[j - 1] && v > m2[j] && v > m2[j + 1]))
               return;
@@ -333,12 +404,9 @@ void completeOuterLayers(HessianPyramid* pyramid, const IntegralImage& integral,
                         L.det.data() + static_cast<size_t>(i + di) * L.cols + j - 1);
             }
           };
-          auto scan = [&](int b, int e) {
-            for (int j = b; j < e; ++j)
-              if (m1[j] > threshold) visit(j);
-          };
-          if (runs) {
-            for (const auto& [b, e] : (*runs)[o][i])
+          auto scan = [&](int b, int e) { forEachAbove(m1, b, e, threshold, visit); };
+          if (cells) {
+            for (const auto& [b, e] : (*cells)[o].candidates.row(i))
               scan(std::max(b, margin), std::min(e, mid.cols - margin));
           } else {
             scan(margin, mid.cols - margin);

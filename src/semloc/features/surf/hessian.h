@@ -1,10 +1,16 @@
 #pragma once
 
+#include <bit>
 #include <cstdint>
+#include <span>
 #include <utility>
 #include <vector>
 
 #include "semloc/features/surf/integral_image.h"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace semloc::surf {
 
@@ -35,8 +41,26 @@ struct HessianFilter {
   void responses(const int32_t* p, float* dxx, float* dyy, float* dxy) const;
 };
 
-// Grid cells of one octave to compute: for each grid row, half-open [begin, end) column runs.
-using RowRuns = std::vector<std::vector<std::pair<int, int>>>;
+// Half-open [begin, end) column runs of grid cells, per grid row, in one flat array: row i's runs
+// are runs[first[i]] .. runs[first[i + 1] - 1], sorted and disjoint.
+struct CellRuns {
+  std::vector<int> first;  // rows + 1 offsets into runs
+  std::vector<std::pair<int, int>> runs;
+
+  int rows() const { return first.empty() ? 0 : static_cast<int>(first.size()) - 1; }
+  std::span<const std::pair<int, int>> row(int i) const {
+    return {runs.data() + first[i], static_cast<size_t>(first[i + 1] - first[i])};
+  }
+  bool empty() const { return runs.empty(); }
+};
+
+// The cells of one octave's grid that a mask selects. candidates: the cells whose centre pixel is
+// inside the mask, within the margin where a middle layer can hold an extremum (findExtrema visits
+// only these); needed: the candidates and their 3x3 neighbours (computeHessian computes only
+// these, all findExtrema reads).
+struct OctaveCells {
+  CellRuns candidates, needed;
+};
 
 // Determinant of the Hessian, det = Dxx Dyy - (0.9 Dxy)^2, of one layer on its octave's grid.
 // Cell (i, j) is centred on image pixel (step i + offset, step j + offset); cells that were not
@@ -56,6 +80,28 @@ struct HessianLayer {
   }
 };
 
+// Calls visit(j) for each j in [begin, end) with row[j] > threshold, in increasing order. Most
+// cells of a layer are below any useful threshold, so 8 are compared at a time (SSE2 where the
+// target has it).
+template <typename Visit>
+inline void forEachAbove(const float* row, int begin, int end, float threshold, Visit&& visit) {
+  int j = begin;
+#if defined(__SSE2__)
+  const __m128 t = _mm_set1_ps(threshold);
+  for (; j + 8 <= end; j += 8) {
+    unsigned bits =
+        static_cast<unsigned>(_mm_movemask_ps(_mm_cmpgt_ps(_mm_loadu_ps(row + j), t))) |
+        static_cast<unsigned>(_mm_movemask_ps(_mm_cmpgt_ps(_mm_loadu_ps(row + j + 4), t))) << 4;
+    while (bits != 0) {
+      visit(j + std::countr_zero(bits));
+      bits &= bits - 1;
+    }
+  }
+#endif
+  for (; j < end; ++j)
+    if (row[j] > threshold) visit(j);
+}
+
 // All layers of all octaves, octave-major.
 struct HessianPyramid {
   ScaleSpaceLayout layout;
@@ -74,26 +120,34 @@ struct HessianPyramid {
 // neighbourhood exists): [margin, extent - margin) in both grid dimensions.
 int extremumMargin(const HessianPyramid& pyramid, int octave, int layer);
 
-// For a mask (CV_8U, non-zero = allowed, image-sized), the cells of each octave that must be
-// computed so that every extremum whose centre falls inside the mask is found exactly as
-// without the mask: the candidate cells and their 3x3 neighbours.
-std::vector<RowRuns> maskRuns(const ScaleSpaceLayout& layout, const cv::Mat& mask);
+// The image pixel of grid cell `index` of an octave along a dimension of `extent` pixels: the
+// cell centre, rounded, clamped to the image. The mask is read there.
+int cellPixel(const HessianPyramid& pyramid, int octave, int index, int extent);
 
-// Computes the pyramid into *out, reusing its storage. runs: the cells to compute per octave
-// (from maskRuns; null = every valid cell). With runs, cells outside them keep stale values: only
-// findExtrema with the same runs may read the pyramid then (it reads only computed cells for any
-// extremum it can return).
+// For a mask (CV_8U, non-zero = allowed, image-sized), the cells of each octave that must be
+// computed so that every extremum whose centre falls inside the mask is found exactly as without
+// the mask. Built from the mask's row runs (its cost follows the number of runs, plus one pass
+// over the mask's bytes, 8 at a time). `pyramid` supplies the layout and cell offsets (from
+// pyramidGeometry).
+std::vector<OctaveCells> maskCells(const HessianPyramid& pyramid, const cv::Mat& mask);
+
+// Sets the layout and per-octave cell offsets of *pyramid (what maskCells and cellPixel read);
+// computeHessian does this too.
+void pyramidGeometry(const ScaleSpaceLayout& layout, HessianPyramid* pyramid);
+
+// Computes the pyramid into *out, reusing its storage. cells: the cells to compute per octave
+// (from maskCells; null = every valid cell). With cells, those outside them keep stale values:
+// only findExtrema with the same cells may read the pyramid then (it reads only computed cells).
 // outer = false: the outer layers (0 and layers+1 of each octave, only ever read as the
 // neighbours of extrema) are left for completeOuterLayers.
 void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layout,
-                    const std::vector<RowRuns>* runs, HessianPyramid* out, bool outer = true);
+                    const std::vector<OctaveCells>* cells, HessianPyramid* out, bool outer = true);
 
-// Computes the outer layers only where findExtrema(threshold, mask, runs) will read them: the
-// 3x3 cells next to each cell of the adjacent middle layer that is above the threshold, inside
-// the mask and a strict maximum of its 3x3 in-layer neighbourhood. The result of findExtrema is
-// then identical to that on a fully computed pyramid, at a fraction of the cost.
+// Computes the outer layers only where findExtrema(threshold, cells) will read them: the 3x3
+// cells next to each candidate cell of the adjacent middle layer that is above the threshold and
+// a strict maximum of its 3x3 in-layer neighbourhood. The result of findExtrema is then identical
+// to that on a fully computed pyramid, at a fraction of the cost.
 void completeOuterLayers(HessianPyramid* pyramid, const IntegralImage& integral, float threshold,
-                         const cv::Mat& mask = cv::Mat(),
-                         const std::vector<RowRuns>* runs = nullptr);
+                         const std::vector<OctaveCells>* cells = nullptr);
 
 }  // namespace semloc::surf

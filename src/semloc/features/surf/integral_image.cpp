@@ -1,5 +1,7 @@
 #include "semloc/features/surf/integral_image.h"
 
+#include <opencv2/imgproc.hpp>
+
 #include "semloc/util/error.h"
 
 namespace semloc::surf {
@@ -9,21 +11,8 @@ IntegralImage::IntegralImage(const cv::Mat& gray) {
     throw InputError("integral image: expects a non-empty 8-bit grayscale image");
   rows_ = gray.rows;
   cols_ = gray.cols;
-  table_.create(rows_ + 1, cols_ + 1, CV_32S);
+  cv::integral(gray, table_, CV_32S);  // (rows + 1) x (cols + 1), first row and column zero
   stride_ = static_cast<int>(table_.step1());
-  int32_t* t = table_.ptr<int32_t>(0);
-  std::fill(t, t + cols_ + 1, 0);
-  for (int y = 0; y < rows_; ++y) {
-    const uint8_t* src = gray.ptr<uint8_t>(y);
-    const int32_t* above = table_.ptr<int32_t>(y);
-    int32_t* row = table_.ptr<int32_t>(y + 1);
-    row[0] = 0;
-    int32_t run = 0;  // running sum of this image row
-    for (int x = 0; x < cols_; ++x) {
-      run += src[x];
-      row[x + 1] = above[x + 1] + run;
-    }
-  }
   data_ = table_.ptr<int32_t>(0);
 }
 

@@ -74,15 +74,18 @@ class Frame {
     layout.layers = o.layers;
     // The responses' storage is reused from call to call on each thread (no page faults).
     pyramid_ = std::move(pyramidStorage());
-    if (!mask.empty()) runs_ = maskRuns(layout, mask);
-    computeHessian(integral_, layout, mask.empty() ? nullptr : &runs_, &pyramid_, false);
+    if (!mask.empty()) {
+      pyramidGeometry(layout, &pyramid_);
+      cells_ = maskCells(pyramid_, mask);
+    }
+    computeHessian(integral_, layout, mask.empty() ? nullptr : &cells_, &pyramid_, false);
   }
 
   // (Re)finds the extrema above `lowest` (any threshold used later must be >= lowest).
   void findAbove(float lowest) {
-    const auto* runs = mask_.empty() ? nullptr : &runs_;
-    completeOuterLayers(&pyramid_, integral_, lowest, mask_, runs);
-    extrema_ = findExtrema(pyramid_, lowest, mask_, runs);
+    const auto* cells = mask_.empty() ? nullptr : &cells_;
+    completeOuterLayers(&pyramid_, integral_, lowest, cells);
+    extrema_ = findExtrema(pyramid_, lowest, cells);
     responses_.clear();
     responses_.reserve(extrema_.size());
     for (const auto& e : extrema_) responses_.push_back(e.response);
@@ -126,7 +129,7 @@ class Frame {
   cv::Mat mask_;
   IntegralImage integral_;
   SurfDescriber describer_;
-  std::vector<RowRuns> runs_;
+  std::vector<OctaveCells> cells_;
   HessianPyramid pyramid_;
   std::vector<Extremum> extrema_;
   std::vector<float> responses_;

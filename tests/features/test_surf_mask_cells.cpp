@@ -1,0 +1,150 @@
+// SURF masks at the scale-space level: maskCells against its definition, and masked extrema
+// equal to the unmasked ones at the mask's cells, exactly, border included.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+#include <tuple>
+
+#include "semloc/features/surf/detector.h"
+#include "semloc/features/surf/hessian.h"
+#include "semloc/features/surf/integral_image.h"
+
+namespace semloc::test {
+namespace {
+
+using surf::CellRuns;
+using surf::HessianPyramid;
+using surf::ScaleSpaceLayout;
+
+// A mask of boxes, discs and isolated pixels, with values other than 255, of an odd size (so rows
+// are not multiples of the 8-byte words maskCells reads).
+cv::Mat randomMask(int w, int h, uint64_t seed) {
+  cv::Mat mask = cv::Mat::zeros(h, w, CV_8U);
+  cv::RNG rng(seed);
+  for (int k = 0; k < 6; ++k) {
+    const cv::Point a(rng.uniform(-20, w), rng.uniform(-20, h));
+    const cv::Point b = a + cv::Point(rng.uniform(5, w / 2), rng.uniform(5, h / 2));
+    cv::rectangle(mask, a, b, cv::Scalar(rng.uniform(1, 256)), cv::FILLED);
+  }
+  for (int k = 0; k < 3; ++k)
+    cv::circle(mask, cv::Point(rng.uniform(0, w), rng.uniform(0, h)), rng.uniform(4, 40),
+               cv::Scalar(255), cv::FILLED);
+  for (int k = 0; k < 40; ++k) mask.at<uint8_t>(rng.uniform(0, h), rng.uniform(0, w)) = 1;
+  return mask;
+}
+
+cv::Mat texturedImage(int w, int h, uint64_t seed) {
+  cv::Mat img(h, w, CV_8U, cv::Scalar(100));
+  cv::RNG rng(seed);
+  for (int k = 0; k < w * h / 600; ++k)
+    cv::circle(img, cv::Point(rng.uniform(0, w), rng.uniform(0, h)), rng.uniform(2, 16),
+               cv::Scalar(rng.uniform(0, 255)), cv::FILLED);
+  cv::GaussianBlur(img, img, cv::Size(0, 0), 1.0);
+  return img;
+}
+
+// The runs of a row as a dense 0/1 vector; checks they are sorted, disjoint and non-empty.
+std::vector<uint8_t> dense(const CellRuns& runs, int i, int cols) {
+  std::vector<uint8_t> out(cols, 0);
+  int last_end = -1;
+  for (const auto& [b, e] : runs.row(i)) {
+    EXPECT_LT(b, e);
+    EXPECT_GT(b, last_end) << "runs overlap or touch in row " << i;
+    EXPECT_GE(b, 0);
+    EXPECT_LE(e, cols);
+    for (int j = std::max(b, 0); j < std::min(e, cols); ++j) out[j] = 1;
+    last_end = e;
+  }
+  return out;
+}
+
+TEST(SurfMaskCells, MatchDefinitionOnRandomMasks) {
+  ScaleSpaceLayout layout;
+  for (const auto& [w, h, seed] : {std::tuple{317, 251, 1}, {780, 620, 2}, {129, 97, 3}}) {
+    const cv::Mat mask = randomMask(w, h, seed);
+    HessianPyramid pyramid;
+    surf::pyramidGeometry(layout, &pyramid);
+    const auto cells = surf::maskCells(pyramid, mask);
+    ASSERT_EQ(static_cast<int>(cells.size()), layout.octaves);
+    for (int o = 0; o < layout.octaves; ++o) {
+      const int step = ScaleSpaceLayout::step(o);
+      const int rows = h / step, cols = w / step;
+      const int margin = (ScaleSpaceLayout::filterSize(o, 2) / 2) / step + 1;
+      ASSERT_EQ(cells[o].candidates.rows(), rows);
+      ASSERT_EQ(cells[o].needed.rows(), rows);
+      // Candidates: cells inside the margin whose centre pixel is non-zero.
+      std::vector<std::vector<uint8_t>> cand(rows, std::vector<uint8_t>(cols, 0));
+      for (int i = margin; i < rows - margin; ++i)
+        for (int j = margin; j < cols - margin; ++j)
+          cand[i][j] = mask.at<uint8_t>(surf::cellPixel(pyramid, o, i, h),
+                                        surf::cellPixel(pyramid, o, j, w)) != 0;
+      for (int i = 0; i < rows; ++i) {
+        ASSERT_EQ(dense(cells[o].candidates, i, cols), cand[i]) << "octave " << o << " row " << i;
+        // Needed: the candidates dilated by one cell (3x3).
+        std::vector<uint8_t> need(cols, 0);
+        for (int di = -1; di <= 1; ++di)
+          for (int j = 0; j < cols; ++j)
+            for (int dj = -1; dj <= 1; ++dj) {
+              const int r = i + di, c = j + dj;
+              if (r >= 0 && r < rows && c >= 0 && c < cols && cand[r][c]) need[j] = 1;
+            }
+        ASSERT_EQ(dense(cells[o].needed, i, cols), need) << "octave " << o << " row " << i;
+      }
+    }
+  }
+}
+
+TEST(SurfMaskCells, EmptyAndFullMasks) {
+  ScaleSpaceLayout layout;
+  HessianPyramid pyramid;
+  surf::pyramidGeometry(layout, &pyramid);
+  const auto none = surf::maskCells(pyramid, cv::Mat::zeros(101, 203, CV_8U));
+  for (const auto& c : none) {
+    EXPECT_TRUE(c.candidates.empty());
+    EXPECT_TRUE(c.needed.empty());
+  }
+  const auto all = surf::maskCells(pyramid, cv::Mat(101, 203, CV_8U, cv::Scalar(255)));
+  // A full mask: one run per row inside the margin, octave 0.
+  const int margin = (ScaleSpaceLayout::filterSize(0, 2) / 2) + 1;
+  for (int i = margin; i < 101 - margin; ++i) {
+    ASSERT_EQ(all[0].candidates.row(i).size(), 1u);
+    EXPECT_EQ(all[0].candidates.row(i)[0], std::make_pair(margin, 203 - margin));
+    EXPECT_EQ(all[0].needed.row(i)[0], std::make_pair(margin - 1, 203 - margin + 1));
+  }
+}
+
+// Extrema of the masked scale space (responses only at the needed cells, outer layers only next
+// to candidates) are exactly the unmasked ones whose cell centre is in the mask, at any threshold.
+TEST(SurfMaskCells, MaskedExtremaEqualUnmaskedAtMaskCells) {
+  ScaleSpaceLayout layout;
+  for (const auto& [w, h, seed] : {std::tuple{401, 333, 11}, {780, 620, 12}}) {
+    const cv::Mat img = texturedImage(w, h, seed);
+    const cv::Mat mask = randomMask(w, h, seed + 100);
+    const surf::IntegralImage integral(img);
+    HessianPyramid full;
+    surf::computeHessian(integral, layout, nullptr, &full, true);
+    HessianPyramid masked;
+    surf::pyramidGeometry(layout, &masked);
+    const auto cells = surf::maskCells(masked, mask);
+    surf::computeHessian(integral, layout, &cells, &masked, false);
+    for (const float threshold : {400.f, 50.f}) {
+      surf::completeOuterLayers(&masked, integral, threshold, &cells);
+      const auto got = surf::findExtrema(masked, threshold, &cells);
+      std::vector<surf::Extremum> want;
+      for (const auto& e : surf::findExtrema(full, threshold))
+        if (mask.at<uint8_t>(surf::cellPixel(full, e.octave, e.i, h),
+                             surf::cellPixel(full, e.octave, e.j, w)) != 0)
+          want.push_back(e);
+      ASSERT_GT(want.size(), 20u) << "threshold " << threshold;
+      ASSERT_EQ(got.size(), want.size()) << "threshold " << threshold;
+      for (size_t k = 0; k < got.size(); ++k) {
+        EXPECT_EQ(got[k].response, want[k].response);
+        EXPECT_EQ(std::tie(got[k].octave, got[k].layer, got[k].i, got[k].j),
+                  std::tie(want[k].octave, want[k].layer, want[k].i, want[k].j));
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace semloc::test
