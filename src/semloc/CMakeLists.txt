@@ -4,6 +4,12 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/semloc/version
 
 file(GLOB_RECURSE SEMLOC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(semloc STATIC ${SEMLOC_SOURCES})
+# SURF's orientation computes its sample angles in a branch-free loop; without trapping math the
+# compiler may vectorise its selects (no result changes: semloc never reads the FP exception flags).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/features/surf/descriptor.cpp
+                              PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+endif()
 
 # Map file schema: generated code built as its own object library, without semloc's warnings.
 set(SEMLOC_PROTO_DIR ${CMAKE_CURRENT_BINARY_DIR}/proto)

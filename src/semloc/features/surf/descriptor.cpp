@@ -30,22 +30,32 @@ std::vector<float> gaussian(int n, float sigma) {
   return out;
 }
 
-// atan2(y, x) in degrees in [0, 360), by a polynomial (max error about 0.0006 degrees).
-inline float fastDegrees(float y, float x) {
+// atan2(y, x) in degrees in [0, 360), by a polynomial (max error about 0.0006 degrees), rounded
+// to the nearest whole degree (ties to even, as cvRound): 0..360. Branch-free, so a loop over
+// samples vectorises.
+inline int roundedDegrees(float y, float x) {
+  // Every arm of every select is computed first, so the selects are plain blends.
   const float ax = std::fabs(x), ay = std::fabs(y);
-  const float mx = std::max(ax, ay), mn = std::min(ax, ay);
-  if (mx == 0) return 0.f;
-  const float z = mn / mx, z2 = z * z;
+  const float mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
+  const float one = 1.f;
+  const float den = mx > 0 ? mx : one;
+  const float z = mn / den, z2 = z * z;  // mx = 0: z = 0, angle 0
   float a =
       z * (0.99997726f +
            z2 * (-0.33262347f +
                  z2 * (0.19354346f + z2 * (-0.11643287f + z2 * (0.05265332f - z2 * 0.01172120f)))));
-  if (ay > ax) a = 1.57079633f - a;
-  if (x < 0) a = 3.14159265f - a;
-  if (y < 0) a = 6.28318531f - a;
-  float d = a * 57.2957795f;
-  if (d >= 360.f) d -= 360.f;
-  return d;
+  const float a1 = 1.57079633f - a;
+  a = ay > ax ? a1 : a;
+  const float a2 = 3.14159265f - a;
+  a = x < 0 ? a2 : a;
+  const float a3 = 6.28318531f - a;
+  a = y < 0 ? a3 : a;
+  const float d = a * 57.2957795f;
+  const float d1 = d - 360.f;
+  const float r = d >= 360.f ? d1 : d;
+  // Round to nearest even by adding and removing 1.5 * 2^23 (r is in [0, 360)).
+  constexpr float kMagic = 12582912.f;
+  return static_cast<int>((r + kMagic) - kMagic);
 }
 
 float degrees(float y, float x) {
@@ -119,9 +129,11 @@ bool SurfDescriber::orient(const IntegralImage& integral, cv::KeyPoint& kp) cons
     x_ok[t] = xs[t] >= 0 && xs[t] < integral.cols() + 1 - wav;
     y_ok[t] = ys[t] >= 0 && ys[t] < integral.rows() + 1 - wav;
   }
+  // The wavelet sums of the samples inside the image (integer, scalar loads), then their
+  // weighted values and angles in a branch-free loop.
   const int n = static_cast<int>(ori_points_.size());
-  float X[256], Y[256];
-  int group[256];
+  int32_t DX[256], DY[256];
+  float G[256];
   int m = 0;
   const int stride = integral.stride();
   for (int k = 0; k < n; ++k) {
@@ -135,15 +147,21 @@ bool SurfDescriber::orient(const IntegralImage& integral, cv::KeyPoint& kp) cons
     const int32_t s00 = p0[0], s0h = p0[half], s0w = p0[wav];
     const int32_t sh0 = ph[0], shw = ph[wav];
     const int32_t sw0 = pw[0], swh = pw[half], sww = pw[wav];
-    const float vx = static_cast<float>(sww - 2 * swh - s0w + 2 * s0h + sw0 - s00) * w;
-    const float vy = static_cast<float>(2 * shw - 2 * sh0 - s0w + s00 - sww + sw0) * w;
-    X[m] = vx * ori_weights_[k];
-    Y[m] = vy * ori_weights_[k];
-    const int bin = cvRound(fastDegrees(Y[m], X[m]));  // 0..360, 360 is 0
-    group[m] = ori_group_[bin == 360 ? 0 : bin];
+    DX[m] = sww - 2 * swh - s0w + 2 * s0h + sw0 - s00;
+    DY[m] = 2 * shw - 2 * sh0 - s0w + s00 - sww + sw0;
+    G[m] = ori_weights_[k];
     ++m;
   }
   if (m == 0) return false;
+  float X[256], Y[256];
+  int bin[256];
+  for (int k = 0; k < m; ++k) {
+    X[k] = static_cast<float>(DX[k]) * w * G[k];
+    Y[k] = static_cast<float>(DY[k]) * w * G[k];
+    bin[k] = roundedDegrees(Y[k], X[k]);
+  }
+  int group[256];
+  for (int k = 0; k < m; ++k) group[k] = ori_group_[bin[k] == 360 ? 0 : bin[k]];
   // Sums per group, their prefix sums, then each window's from two (or, wrapping, three).
   float hx[256 + 1] = {}, hy[256 + 1] = {};
   const int ng = ori_groups_;
