@@ -74,25 +74,25 @@ struct DecimatedTable {
   int step = 1, rows = 0, cols = 0;  // rows of the table; columns per phase
   int ii_cols1_ = 0;                 // columns of the integral table
 
-  // Fills the table rows [y_lo, y_hi) and columns [x_lo, x_hi) (the rest is left stale).
-  void build(const IntegralImage& ii, int s, int y_lo, int y_hi, int x_lo, int x_hi) {
+  // Sizes the table for an integral image and a step (reused storage; contents stale).
+  void prepare(const IntegralImage& ii, int s) {
     step = s;
     rows = ii.rows() + 1;
     cols = (ii.cols() + 1 + s - 1) / s;
     data.resize(static_cast<size_t>(s) * rows * cols);
-    y_lo = std::max(y_lo, 0);
-    y_hi = std::min(y_hi, rows);
-    x_lo = std::max(x_lo, 0);
-    x_hi = std::min(x_hi, ii.cols() + 1);
     ii_cols1_ = ii.cols() + 1;
-    for (int y = y_lo; y < y_hi; ++y) {
-      if (s == 2)
-        deinterleaveRow<2>(ii.at(y, 0), y, x_lo, x_hi);
-      else if (s == 4)
-        deinterleaveRow<4>(ii.at(y, 0), y, x_lo, x_hi);
-      else
-        deinterleaveRow<0>(ii.at(y, 0), y, x_lo, x_hi);
-    }
+  }
+  // Fills table row y, columns [x_lo, x_hi) (clipped to the table).
+  void fill(const IntegralImage& ii, int y, int x_lo, int x_hi) {
+    x_lo = std::max(x_lo, 0);
+    x_hi = std::min(x_hi, ii_cols1_);
+    if (x_hi <= x_lo) return;
+    if (step == 2)
+      deinterleaveRow<2>(ii.at(y, 0), y, x_lo, x_hi);
+    else if (step == 4)
+      deinterleaveRow<4>(ii.at(y, 0), y, x_lo, x_hi);
+    else
+      deinterleaveRow<0>(ii.at(y, 0), y, x_lo, x_hi);
   }
   // Table row y, columns [x_lo, x_hi) of every phase, from integral row src (kStep: the step
   // when known at compile time, so the loads vectorise; 0 = step).
@@ -113,6 +113,47 @@ struct DecimatedTable {
     return data.data() + (static_cast<size_t>(x % step) * rows + y) * cols + x / step;
   }
 };
+
+// Fills the parts of the table that the needed cells' filters read: each table row, the union of
+// the column intervals of the grid rows that read it. Consecutive grid rows with the same runs
+// (most rows of a mask made of boxes) are taken once.
+void fillDecimated(const CellRuns& need, int step, int reach_lo, int reach_hi,
+                   const IntegralImage& integral, DecimatedTable* dec) {
+  const int grid_rows = need.rows();
+  // Per grid row: the index of the first row of its group of identical consecutive rows.
+  std::vector<int> group(grid_rows);
+  for (int i = 0; i < grid_rows; ++i) {
+    const auto r = need.row(i);
+    group[i] = i;
+    if (i > 0) {
+      const auto p = need.row(i - 1);
+      if (r.size() == p.size() && std::equal(r.begin(), r.end(), p.begin())) group[i] = group[i - 1];
+    }
+  }
+  std::vector<std::pair<int, int>> spans;
+  for (int y = 0; y <= integral.rows(); ++y) {
+    // The grid rows reading table row y: step i - reach_lo <= y <= step i + reach_hi.
+    const int i0 = y <= reach_hi ? 0 : (y - reach_hi + step - 1) / step;
+    const int i1 = std::min(grid_rows - 1, (y + reach_lo) / step);
+    spans.clear();
+    for (int i = i0; i <= i1; ++i) {
+      if (i > i0 && group[i] == group[i - 1]) continue;
+      for (const auto& [b, e] : need.row(i))
+        spans.emplace_back(step * b - reach_lo, step * (e - 1) + reach_hi + 1);
+    }
+    if (spans.empty()) continue;
+    std::sort(spans.begin(), spans.end());
+    int lo = spans[0].first, hi = spans[0].second;
+    for (size_t k = 1; k < spans.size(); ++k) {
+      if (spans[k].first > hi) {
+        dec->fill(integral, y, lo, hi);
+        lo = spans[k].first;
+      }
+      hi = std::max(hi, spans[k].second);
+    }
+    dec->fill(integral, y, lo, hi);
+  }
+}
 
 DecimatedTable& decimatedStorage() {
   static thread_local DecimatedTable table;
@@ -292,31 +333,20 @@ void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layou
     // few cells to pay for building them.
     const bool decimate = step > 1 && step <= 4;
     if (decimate && (!masked || need)) {
-      // The bounding box of the cells to compute, then the part of the table their filters
-      // read: cell i of a layer of side S reads rows step (i - first) .. step (i - first) + S.
-      int i_lo = 0, i_hi = integral.rows() / step, j_lo = 0, j_hi = integral.cols() / step;
-      if (need) {
-        i_lo = j_lo = std::numeric_limits<int>::max();
-        i_hi = j_hi = -1;
-        for (int i = 0; i < need->rows(); ++i) {
-          const auto runs = need->row(i);
-          if (runs.empty()) continue;
-          i_lo = std::min(i_lo, i);
-          i_hi = i + 1;
-          j_lo = std::min(j_lo, runs.front().first);
-          j_hi = std::max(j_hi, runs.back().second);
-        }
-      }
-      int y_lo = std::numeric_limits<int>::max(), y_hi = 0;
-      int x_lo = std::numeric_limits<int>::max(), x_hi = 0;
+      // Cell i of a layer of side S reads table rows (and, for j, columns) step (i - first) ..
+      // step (i - first) + S: over all layers, step i - reach_lo .. step i + reach_hi.
+      int reach_lo = 0, reach_hi = 0;
       for (int l = 0; l < layout.layersPerOctave(); ++l) {
         const int size = ScaleSpaceLayout::filterSize(o, l), first = (size / 2) / step;
-        y_lo = std::min(y_lo, step * (i_lo - first));
-        y_hi = std::max(y_hi, step * (i_hi - 1 - first) + size + 1);
-        x_lo = std::min(x_lo, step * (j_lo - first));
-        x_hi = std::max(x_hi, step * (j_hi - 1 - first) + size + 1);
+        reach_lo = std::max(reach_lo, step * first);
+        reach_hi = std::max(reach_hi, size - step * first);
       }
-      if (i_hi > i_lo) dec.build(integral, step, y_lo, y_hi, x_lo, x_hi);
+      dec.prepare(integral, step);
+      if (!need) {
+        for (int y = 0; y <= integral.rows(); ++y) dec.fill(integral, y, 0, integral.cols() + 1);
+      } else {
+        fillDecimated(*need, step, reach_lo, reach_hi, integral, &dec);
+      }
     }
     for (int l = 0; l < layout.layersPerOctave(); ++l) {
       HessianLayer& L = pyr.layers[static_cast<size_t>(o) * layout.layersPerOctave() + l];
@@ -344,6 +374,14 @@ void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layou
       }
       if (masked && !need) continue;  // nothing of this octave is needed
       const HessianFilter filter(L.size, integral.stride());
+      // Decimated tables: corner n of the filter whose top-left is (x0, y0) = step (j, i) (x0 a
+      // multiple of step) lies in phase cx % step, table row y0 + cy, column j + cx / step.
+      ptrdiff_t corner[32] = {};
+      if (decimate)
+        for (int n = 0; n < 32; ++n)
+          corner[n] = (static_cast<ptrdiff_t>(filter.cx[n] % step) * dec.rows + filter.cy[n]) *
+                          dec.cols +
+                      filter.cx[n] / step;
       auto compute = [&](int i, int b, int e) {
         b = std::max(b, first);
         e = std::min(e, first + nc);
@@ -354,9 +392,10 @@ void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layou
         } else if (!decimate) {
           detRow<0>(filter, integral.at(step * (i - first), step * (b - first)), e - b, step, dst);
         } else {
-          const int y0 = step * (i - first), x0 = step * (b - first);
+          const int32_t* base = dec.data.data() +
+                                static_cast<ptrdiff_t>(step * (i - first)) * dec.cols + (b - first);
           const int32_t* q[32];
-          for (int n = 0; n < 32; ++n) q[n] = dec.at(y0 + filter.cy[n], x0 + filter.cx[n]);
+          for (int n = 0; n < 32; ++n) q[n] = base + corner[n];
           detRowDecimated(q, e - b, filter, dst);
         }
       };
