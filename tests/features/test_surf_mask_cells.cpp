@@ -114,7 +114,8 @@ TEST(SurfMaskCells, EmptyAndFullMasks) {
 }
 
 // Extrema of the masked scale space (responses only at the needed cells, outer layers only next
-// to candidates) are exactly the unmasked ones whose cell centre is in the mask, at any threshold.
+// to candidates, computed by detectExtrema) are exactly those of the fully computed unmasked one
+// whose cell centre is in the mask, at any threshold (the second, lower one reuses the cells).
 TEST(SurfMaskCells, MaskedExtremaEqualUnmaskedAtMaskCells) {
   ScaleSpaceLayout layout;
   for (const auto& [w, h, seed] : {std::tuple{401, 333, 11}, {780, 620, 12}}) {
@@ -128,8 +129,7 @@ TEST(SurfMaskCells, MaskedExtremaEqualUnmaskedAtMaskCells) {
     const auto cells = surf::maskCells(masked, mask);
     surf::computeHessian(integral, layout, &cells, &masked, false);
     for (const float threshold : {400.f, 50.f}) {
-      surf::completeOuterLayers(&masked, integral, threshold, &cells);
-      const auto got = surf::findExtrema(masked, threshold, &cells);
+      const auto got = surf::detectExtrema(&masked, integral, threshold, &cells);
       std::vector<surf::Extremum> want;
       for (const auto& e : surf::findExtrema(full, threshold))
         if (mask.at<uint8_t>(surf::cellPixel(full, e.octave, e.i, h),
@@ -143,6 +143,25 @@ TEST(SurfMaskCells, MaskedExtremaEqualUnmaskedAtMaskCells) {
                   std::tie(want[k].octave, want[k].layer, want[k].i, want[k].j));
       }
     }
+  }
+}
+
+// Without a mask: the outer layers computed on demand give the extrema of the full pyramid.
+TEST(SurfMaskCells, OnDemandOuterLayersEqualFullPyramid) {
+  ScaleSpaceLayout layout;
+  const cv::Mat img = texturedImage(640, 480, 21);
+  const surf::IntegralImage integral(img);
+  HessianPyramid full, lazy;
+  surf::computeHessian(integral, layout, nullptr, &full, true);
+  surf::computeHessian(integral, layout, nullptr, &lazy, false);
+  for (const float threshold : {400.f, 20.f}) {
+    const auto want = surf::findExtrema(full, threshold);
+    const auto got = surf::detectExtrema(&lazy, integral, threshold);
+    ASSERT_GT(want.size(), 50u);
+    ASSERT_EQ(got.size(), want.size()) << "threshold " << threshold;
+    for (size_t k = 0; k < got.size(); ++k)
+      EXPECT_EQ(std::tie(got[k].response, got[k].octave, got[k].layer, got[k].i, got[k].j),
+                std::tie(want[k].response, want[k].octave, want[k].layer, want[k].i, want[k].j));
   }
 }
 

@@ -13,8 +13,15 @@ inline bool above3(float v, const float* r) { return v > r[-1] && v > r[0] && v 
 
 }  // namespace
 
-std::vector<Extremum> findExtrema(const HessianPyramid& pyramid, float threshold,
-                                  const std::vector<OctaveCells>* cells) {
+namespace {
+
+// The 3x3x3 maxima above the threshold, sorted. complete(o, l, i, j) is called before the 3x3 of
+// outer layer l (0 or layers + 1) around cell (i, j) is read, only for cells that are above the
+// threshold, strict 3x3 maxima in their own layer and above their 3x3 in the adjacent middle
+// layer (when there is one).
+template <typename Complete>
+std::vector<Extremum> scanExtrema(const HessianPyramid& pyramid, float threshold,
+                                  const std::vector<OctaveCells>* cells, Complete&& complete) {
   std::vector<Extremum> out;
   const ScaleSpaceLayout& lay = pyramid.layout;
   for (int o = 0; o < lay.octaves; ++o) {
@@ -23,23 +30,30 @@ std::vector<Extremum> findExtrema(const HessianPyramid& pyramid, float threshold
       const HessianLayer& mid = pyramid.layer(o, l);
       const HessianLayer& above = pyramid.layer(o, l + 1);
       if (!below.computed || !mid.computed || !above.computed) continue;
+      const bool outer_below = l == 1, outer_above = l == lay.layers;
       const int margin = extremumMargin(pyramid, o, l);
       for (int i = margin; i < mid.rows - margin; ++i) {
         const float* m0 = mid.row(i - 1);
         const float* m1 = mid.row(i);
         const float* m2 = mid.row(i + 1);
-        const float* b0 = below.row(i - 1);
-        const float* b1 = below.row(i);
-        const float* b2 = below.row(i + 1);
-        const float* a0 = above.row(i - 1);
-        const float* a1 = above.row(i);
-        const float* a2 = above.row(i + 1);
+        auto above9 = [&](float v, const HessianLayer& L, int j) {
+          return above3(v, L.row(i - 1) + j) && above3(v, L.row(i) + j) &&
+                 above3(v, L.row(i + 1) + j);
+        };
         auto visit = [&](int j) {
           const float v = m1[j];
           if (!(v > m1[j - 1] && v > m1[j + 1] && above3(v, m0 + j) && above3(v, m2 + j))) return;
-          if (!(above3(v, b0 + j) && above3(v, b1 + j) && above3(v, b2 + j) && above3(v, a0 + j) &&
-                above3(v, a1 + j) && above3(v, a2 + j)))
-            return;
+          // The middle neighbours first (computed), then the outer ones, completed on demand.
+          if (!outer_below && !above9(v, below, j)) return;
+          if (!outer_above && !above9(v, above, j)) return;
+          if (outer_below) {
+            complete(o, l - 1, i, j);
+            if (!above9(v, below, j)) return;
+          }
+          if (outer_above) {
+            complete(o, l + 1, i, j);
+            if (!above9(v, above, j)) return;
+          }
           out.push_back({v, o, l, i, j});
         };
         if (cells) {
@@ -59,6 +73,21 @@ std::vector<Extremum> findExtrema(const HessianPyramid& pyramid, float threshold
     return a.j < b.j;
   });
   return out;
+}
+
+}  // namespace
+
+std::vector<Extremum> findExtrema(const HessianPyramid& pyramid, float threshold,
+                                  const std::vector<OctaveCells>* cells) {
+  return scanExtrema(pyramid, threshold, cells, [](int, int, int, int) {});
+}
+
+std::vector<Extremum> detectExtrema(HessianPyramid* pyramid, const IntegralImage& integral,
+                                    float threshold, const std::vector<OctaveCells>* cells) {
+  const int per_octave = pyramid->layout.layersPerOctave();
+  return scanExtrema(*pyramid, threshold, cells, [&](int o, int l, int i, int j) {
+    computeBlock(&pyramid->layers[static_cast<size_t>(o) * per_octave + l], integral, i, j);
+  });
 }
 
 bool refineExtremum(const HessianPyramid& pyramid, const IntegralImage& integral, const Extremum& e,
@@ -87,7 +116,7 @@ bool refineExtremum(const HessianPyramid& pyramid, const IntegralImage& integral
   const int step = mid.step;
   const int ds = mid.size - below.size;
   // Laplacian sign: the trace of the Hessian at the cell.
-  const HessianFilter filter(mid.size, integral.stride());
+  const HessianFilter& filter = mid.filter;
   const int first = mid.firstValid();
   float fxx, fyy, fxy;
   filter.responses(integral.at(step * (i - first), step * (j - first)), &fxx, &fyy, &fxy);

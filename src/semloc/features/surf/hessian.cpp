@@ -127,7 +127,8 @@ void fillDecimated(const CellRuns& need, int step, int reach_lo, int reach_hi,
     group[i] = i;
     if (i > 0) {
       const auto p = need.row(i - 1);
-      if (r.size() == p.size() && std::equal(r.begin(), r.end(), p.begin())) group[i] = group[i - 1];
+      if (r.size() == p.size() && std::equal(r.begin(), r.end(), p.begin()))
+        group[i] = group[i - 1];
     }
   }
   std::vector<std::pair<int, int>> spans;
@@ -358,7 +359,8 @@ void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layou
       const int nr = L.validCount(integral.rows()), nc = L.validCount(integral.cols());
       L.computed = nr > 0 && nc > 0;
       if (!L.computed) continue;
-      if (!outer && (l == 0 || l == layout.layers + 1)) continue;  // completeOuterLayers
+      L.filter = HessianFilter(L.size, integral.stride());
+      if (!outer && (l == 0 || l == layout.layers + 1)) continue;  // detectExtrema
       const int first = L.firstValid();
       if (!masked) {
         // Zero the cells where the filter does not fit (the rest is computed below).
@@ -373,15 +375,15 @@ void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layou
         }
       }
       if (masked && !need) continue;  // nothing of this octave is needed
-      const HessianFilter filter(L.size, integral.stride());
+      const HessianFilter& filter = L.filter;
       // Decimated tables: corner n of the filter whose top-left is (x0, y0) = step (j, i) (x0 a
       // multiple of step) lies in phase cx % step, table row y0 + cy, column j + cx / step.
       ptrdiff_t corner[32] = {};
       if (decimate)
         for (int n = 0; n < 32; ++n)
-          corner[n] = (static_cast<ptrdiff_t>(filter.cx[n] % step) * dec.rows + filter.cy[n]) *
-                          dec.cols +
-                      filter.cx[n] / step;
+          corner[n] =
+              (static_cast<ptrdiff_t>(filter.cx[n] % step) * dec.rows + filter.cy[n]) * dec.cols +
+              filter.cx[n] / step;
       auto compute = [&](int i, int b, int e) {
         b = std::max(b, first);
         e = std::min(e, first + nc);
@@ -392,8 +394,8 @@ void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layou
         } else if (!decimate) {
           detRow<0>(filter, integral.at(step * (i - first), step * (b - first)), e - b, step, dst);
         } else {
-          const int32_t* base = dec.data.data() +
-                                static_cast<ptrdiff_t>(step * (i - first)) * dec.cols + (b - first);
+          const int32_t* base =
+              dec.data.data() + static_cast<ptrdiff_t>(step * (i - first)) * dec.cols + (b - first);
           const int32_t* q[32];
           for (int n = 0; n < 32; ++n) q[n] = base + corner[n];
           detRowDecimated(q, e - b, filter, dst);
@@ -410,49 +412,13 @@ void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layou
   }
 }
 
-void completeOuterLayers(HessianPyramid* pyramid, const IntegralImage& integral, float threshold,
-                         const std::vector<OctaveCells>* cells) {
-  const ScaleSpaceLayout& lay = pyramid->layout;
-  for (int o = 0; o < lay.octaves; ++o) {
-    for (int l : {1, lay.layers}) {
-      const HessianLayer& mid = pyramid->layer(o, l);
-      if (!mid.computed) continue;
-      // The outer layer(s) next to this middle layer.
-      int outers[2], n_outers = 0;
-      if (l == 1) outers[n_outers++] = 0;
-      if (l == lay.layers) outers[n_outers++] = lay.layers + 1;
-      const int margin = extremumMargin(*pyramid, o, l);
-      for (int k = 0; k < n_outers; ++k) {
-        HessianLayer& L =
-            pyramid->layers[static_cast<size_t>(o) * lay.layersPerOctave() + outers[k]];
-        if (!L.computed) continue;
-        const HessianFilter filter(L.size, integral.stride());
-        const int first = L.firstValid(), step = L.step;
-        for (int i = margin; i < mid.rows - margin; ++i) {
-          const float* m0 = mid.row(i - 1);
-          const float* m1 = mid.row(i);
-          const float* m2 = mid.row(i + 1);
-          auto visit = [&](int j) {
-            const float v = m1[j];
-            if (!(v > m1[j - 1] && v > m1[j + 1] && v > m0[j - 1] && v > m0[j] && v > m0[j + 1] &&
-                  v > m2[j - 1] && v > m2[j] && v > m2[j + 1]))
-              return;
-            for (int di = -1; di <= 1; ++di) {
-              const int32_t* p = integral.at(step * (i + di - first), step * (j - 1 - first));
-              detRow<0>(filter, p, 3, step,
-                        L.det.data() + static_cast<size_t>(i + di) * L.cols + j - 1);
-            }
-          };
-          auto scan = [&](int b, int e) { forEachAbove(m1, b, e, threshold, visit); };
-          if (cells) {
-            for (const auto& [b, e] : (*cells)[o].candidates.row(i))
-              scan(std::max(b, margin), std::min(e, mid.cols - margin));
-          } else {
-            scan(margin, mid.cols - margin);
-          }
-        }
-      }
-    }
+void computeBlock(HessianLayer* layer, const IntegralImage& integral, int i, int j) {
+  const HessianFilter& filter = layer->filter;
+  const int first = layer->firstValid(), step = layer->step;
+  for (int di = -1; di <= 1; ++di) {
+    const int32_t* p = integral.at(step * (i + di - first), step * (j - 1 - first));
+    detRow<0>(filter, p, 3, step,
+              layer->det.data() + static_cast<size_t>(i + di) * layer->cols + j - 1);
   }
 }
 

@@ -69,6 +69,7 @@ struct HessianLayer {
   int size = 0, step = 1;
   int rows = 0, cols = 0;  // grid size: image size / step
   bool computed = false;   // false when the filter is larger than the image
+  HessianFilter filter;    // this layer's box filters, for the integral image it was computed on
   std::vector<float> det;
 
   float at(int i, int j) const { return det[static_cast<size_t>(i) * cols + j]; }
@@ -139,15 +140,12 @@ void pyramidGeometry(const ScaleSpaceLayout& layout, HessianPyramid* pyramid);
 // (from maskCells; null = every valid cell). With cells, those outside them keep stale values:
 // only findExtrema with the same cells may read the pyramid then (it reads only computed cells).
 // outer = false: the outer layers (0 and layers+1 of each octave, only ever read as the
-// neighbours of extrema) are left for completeOuterLayers.
+// neighbours of extrema) are left for detectExtrema.
 void computeHessian(const IntegralImage& integral, const ScaleSpaceLayout& layout,
                     const std::vector<OctaveCells>* cells, HessianPyramid* out, bool outer = true);
 
-// Computes the outer layers only where findExtrema(threshold, cells) will read them: the 3x3
-// cells next to each candidate cell of the adjacent middle layer that is above the threshold and
-// a strict maximum of its 3x3 in-layer neighbourhood. The result of findExtrema is then identical
-// to that on a fully computed pyramid, at a fraction of the cost.
-void completeOuterLayers(HessianPyramid* pyramid, const IntegralImage& integral, float threshold,
-                         const std::vector<OctaveCells>* cells = nullptr);
+// Computes the 3x3 cells of `layer` centred on cell (i, j) (which must lie inside the valid range
+// by one cell): how detectExtrema fills the outer layers where it reads them.
+void computeBlock(HessianLayer* layer, const IntegralImage& integral, int i, int j);
 
 }  // namespace semloc::surf

@@ -83,9 +83,7 @@ class Frame {
 
   // (Re)finds the extrema above `lowest` (any threshold used later must be >= lowest).
   void findAbove(float lowest) {
-    const auto* cells = mask_.empty() ? nullptr : &cells_;
-    completeOuterLayers(&pyramid_, integral_, lowest, cells);
-    extrema_ = findExtrema(pyramid_, lowest, cells);
+    extrema_ = detectExtrema(&pyramid_, integral_, lowest, mask_.empty() ? nullptr : &cells_);
     responses_.clear();
     responses_.reserve(extrema_.size());
     for (const auto& e : extrema_) responses_.push_back(e.response);
