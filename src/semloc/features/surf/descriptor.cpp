@@ -134,55 +134,78 @@ bool SurfDescriber::orient(const IntegralImage& integral, cv::KeyPoint& kp) cons
   const int n = static_cast<int>(ori_points_.size());
   int32_t DX[256], DY[256];
   float G[256];
+  const float* weights = G;
   int m = 0;
   const int stride = integral.stride();
-  for (int k = 0; k < n; ++k) {
-    const int tx = ori_points_[k].x + kOriRadius, ty = ori_points_[k].y + kOriRadius;
-    if (!x_ok[tx] || !y_ok[ty]) continue;
-    // Both wavelets from the 8 table values at rows and columns 0, half, wav (not the centre):
-    // dx = right half - left half, dy = top half - bottom half.
-    const int32_t* p0 = integral.at(ys[ty], xs[tx]);
+  // Both wavelets from the 8 table values at rows and columns 0, half, wav (not the centre):
+  // dx = right half - left half, dy = top half - bottom half.
+  auto wavelets = [&](const int32_t* p0, int32_t* dx, int32_t* dy) {
     const int32_t* ph = p0 + static_cast<ptrdiff_t>(half) * stride;
     const int32_t* pw = p0 + static_cast<ptrdiff_t>(wav) * stride;
     const int32_t s00 = p0[0], s0h = p0[half], s0w = p0[wav];
     const int32_t sh0 = ph[0], shw = ph[wav];
     const int32_t sw0 = pw[0], swh = pw[half], sww = pw[wav];
-    DX[m] = sww - 2 * swh - s0w + 2 * s0h + sw0 - s00;
-    DY[m] = 2 * shw - 2 * sh0 - s0w + s00 - sww + sw0;
-    G[m] = ori_weights_[k];
-    ++m;
+    *dx = sww - 2 * swh - s0w + 2 * s0h + sw0 - s00;
+    *dy = 2 * shw - 2 * sh0 - s0w + s00 - sww + sw0;
+  };
+  // The columns and rows grow with t: when the extreme ones are inside, all samples are.
+  if (x_ok[0] && x_ok[kSide - 1] && y_ok[0] && y_ok[kSide - 1]) {
+    ptrdiff_t row[kSide];
+    for (int t = 0; t < kSide; ++t) row[t] = static_cast<ptrdiff_t>(ys[t]) * stride;
+    const int32_t* data = integral.data();
+    for (int k = 0; k < n; ++k)
+      wavelets(data + row[ori_points_[k].y + kOriRadius] + xs[ori_points_[k].x + kOriRadius],
+               &DX[k], &DY[k]);
+    m = n;
+    weights = ori_weights_.data();
+  } else {
+    for (int k = 0; k < n; ++k) {
+      const int tx = ori_points_[k].x + kOriRadius, ty = ori_points_[k].y + kOriRadius;
+      if (!x_ok[tx] || !y_ok[ty]) continue;
+      wavelets(integral.at(ys[ty], xs[tx]), &DX[m], &DY[m]);
+      G[m] = ori_weights_[k];
+      ++m;
+    }
   }
   if (m == 0) return false;
   float X[256], Y[256];
   int bin[256];
   for (int k = 0; k < m; ++k) {
-    X[k] = static_cast<float>(DX[k]) * w * G[k];
-    Y[k] = static_cast<float>(DY[k]) * w * G[k];
+    X[k] = static_cast<float>(DX[k]) * w * weights[k];
+    Y[k] = static_cast<float>(DY[k]) * w * weights[k];
     bin[k] = roundedDegrees(Y[k], X[k]);
   }
-  int group[256];
-  for (int k = 0; k < m; ++k) group[k] = ori_group_[bin[k] == 360 ? 0 : bin[k]];
-  // Sums per group, their prefix sums, then each window's from two (or, wrapping, three).
-  float hx[256 + 1] = {}, hy[256 + 1] = {};
+  // Sums per group, then the windows' sums, each from the previous one: add the groups it gains,
+  // remove those it loses.
+  constexpr int kMaxGroups = 2 * 360 / kOriStep;  // two boundaries per window at most
+  float hx[kMaxGroups], hy[kMaxGroups];
   const int ng = ori_groups_;
+  std::fill_n(hx, ng, 0.f);
+  std::fill_n(hy, ng, 0.f);
   for (int k = 0; k < m; ++k) {
-    hx[group[k] + 1] += X[k];
-    hy[group[k] + 1] += Y[k];
+    const int g = ori_group_[bin[k] == 360 ? 0 : bin[k]];
+    hx[g] += X[k];
+    hy[g] += Y[k];
   }
-  for (int b = 1; b <= ng; ++b) {
-    hx[b] += hx[b - 1];
-    hy[b] += hy[b - 1];
+  float sx = 0, sy = 0;
+  {
+    const auto [lo, count] = ori_windows_[0];
+    for (int g = lo; g < lo + count; ++g) {
+      sx += hx[g % ng];
+      sy += hy[g % ng];
+    }
   }
-  float best_x = 0, best_y = 0, best_mod = 0;
-  for (const auto& [lo, count] : ori_windows_) {
-    const int hi = lo + count;
-    float sx, sy;
-    if (hi <= ng) {
-      sx = hx[hi] - hx[lo];
-      sy = hy[hi] - hy[lo];
-    } else {
-      sx = (hx[ng] - hx[lo]) + hx[hi - ng];
-      sy = (hy[ng] - hy[lo]) + hy[hi - ng];
+  float best_x = sx, best_y = sy, best_mod = sx * sx + sy * sy;
+  for (size_t a = 1; a < ori_windows_.size(); ++a) {
+    const auto [lo0, count0] = ori_windows_[a - 1];
+    const auto [lo, count] = ori_windows_[a];
+    for (int g = lo0 + count0; g != lo + count + (lo + count < lo0 + count0 ? ng : 0); ++g) {
+      sx += hx[g % ng];
+      sy += hy[g % ng];
+    }
+    for (int g = lo0; g != lo + (lo < lo0 ? ng : 0); ++g) {
+      sx -= hx[g % ng];
+      sy -= hy[g % ng];
     }
     const float mod = sx * sx + sy * sy;
     if (mod > best_mod) {
