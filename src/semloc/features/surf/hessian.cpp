@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <limits>
 
 namespace semloc::surf {
 
@@ -108,9 +107,6 @@ struct DecimatedTable {
       for (int ph = 0; ph < s; ++ph) dst[ph][k] = src[k * s + ph];
     for (int k = std::max(k_full, k_lo); k < k_hi; ++k)
       for (int ph = 0; ph < s && k * s + ph < ii_cols1_; ++ph) dst[ph][k] = src[k * s + ph];
-  }
-  const int32_t* at(int y, int x) const {
-    return data.data() + (static_cast<size_t>(x % step) * rows + y) * cols + x / step;
   }
 };
 
