@@ -2,6 +2,7 @@
 // equal to the unmasked ones at the mask's cells, exactly, border included.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 #include <tuple>
 
@@ -111,6 +112,55 @@ TEST(SurfMaskCells, EmptyAndFullMasks) {
     EXPECT_EQ(all[0].candidates.row(i)[0], std::make_pair(margin, 203 - margin));
     EXPECT_EQ(all[0].needed.row(i)[0], std::make_pair(margin - 1, 203 - margin + 1));
   }
+}
+
+// The cost follows the masked area: with five boxes covering 29% of a 780x620 image, the response
+// cells to compute (needed cells x the layers of each octave) are about that share of the cells
+// an unmasked detection computes (the layers' valid ranges), plus a one-cell dilation.
+TEST(SurfMaskCells, NeededCellsFollowTheMaskedArea) {
+  const int w = 780, h = 620;
+  cv::Mat mask = cv::Mat::zeros(h, w, CV_8U);
+  const double boxes[5][4] = {{0.05, 0.08, 0.25, 0.20},
+                              {0.62, 0.05, 0.30, 0.18},
+                              {0.10, 0.55, 0.20, 0.35},
+                              {0.40, 0.40, 0.20, 0.25},
+                              {0.70, 0.60, 0.22, 0.30}};
+  for (const auto& b : boxes)
+    mask(cv::Rect(static_cast<int>(b[0] * w), static_cast<int>(b[1] * h),
+                  static_cast<int>(b[2] * w), static_cast<int>(b[3] * h)))
+        .setTo(255);
+  const double area = cv::countNonZero(mask) / static_cast<double>(mask.total());
+  ASSERT_NEAR(area, 0.29, 0.01);
+  ScaleSpaceLayout layout;
+  HessianPyramid pyramid;
+  surf::pyramidGeometry(layout, &pyramid);
+  const auto cells = surf::maskCells(pyramid, mask);
+  // Middle layers only (the outer ones are computed on demand, masked or not), octave 0 first:
+  // it holds most of the work.
+  double masked = 0, unmasked = 0, octave0 = 0;
+  for (int o = 0; o < layout.octaves; ++o) {
+    const int step = ScaleSpaceLayout::step(o);
+    double needed = 0;
+    for (const auto& [b, e] : cells[o].needed.runs) needed += e - b;
+    double octave_masked = 0, octave_unmasked = 0;
+    for (int l = 1; l <= layout.layers; ++l) {
+      surf::HessianLayer L;
+      L.size = ScaleSpaceLayout::filterSize(o, l);
+      L.step = step;
+      octave_unmasked += static_cast<double>(L.validCount(h)) * L.validCount(w);
+      octave_masked += needed;  // needed cells lie inside every layer's valid range or are clipped
+    }
+    if (o == 0) {
+      octave0 = octave_masked / octave_unmasked;
+      EXPECT_LT(octave0, area + 0.03);
+      EXPECT_GT(octave0, area - 0.02);
+    }
+    masked += octave_masked;  // summed over octaves: coarser ones have fewer cells
+    unmasked += octave_unmasked;
+  }
+  std::printf("[mask cells] area %.3f, response cells computed: octave 0 %.3f, all octaves %.3f\n",
+              area, octave0, masked / unmasked);
+  EXPECT_LT(masked / unmasked, area + 0.04);
 }
 
 // Extrema of the masked scale space (responses only at the needed cells, outer layers only next
