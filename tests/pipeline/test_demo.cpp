@@ -1,7 +1,6 @@
 // End to end: `semloc demo --quick` writes the dataset, both maps, every run, the tables and the
 // report; every number of the Markdown tables comes from the JSON.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdio>
@@ -119,17 +118,6 @@ void expectMarkdownFromJson(const std::string& md, const nlohmann::json& json_ta
   EXPECT_GT(numbers, 10) << what;
 }
 
-// The source tree (for scripts/check_report): the first folder above the built CLI or this file
-// that holds the script.
-fs::path repoRoot() {
-  const fs::path script = fs::path("scripts") / "check_report";
-  if (const char* env = std::getenv("SEMLOC_SOURCE_DIR")) return env;
-  for (fs::path p : {fs::absolute(SEMLOC_CLI), fs::absolute(__FILE__)})
-    for (; p.has_relative_path(); p = p.parent_path())
-      if (fs::exists(p / script)) return p;
-  return fs::current_path();
-}
-
 TEST(DemoEndToEnd, QuickWritesEverythingAndTheTablesComeFromTheJson) {
   SEMLOC_REQUIRE_SHARED();
   test::TempDir tmp;
@@ -188,17 +176,9 @@ TEST(DemoEndToEnd, QuickWritesEverythingAndTheTablesComeFromTheJson) {
     return;
   }
   const auto shot = tmp / "report.png";
-  const std::string cmd = (repoRoot() / "scripts" / "check_report").string() + " '" +
-                          (out / "report" / "index.html").string() + "' '" + shot.string() +
-                          "' 1280,4000 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string check;
-  char buf[4096];
-  for (size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) check.append(buf, n);
-  const int status = pclose(p);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << check;
-  EXPECT_GT(fs::file_size(shot), 10000u) << check;
+  const test::CliResult check = test::checkReport(out / "report" / "index.html", shot, "1280,4000");
+  EXPECT_EQ(check.code, 0) << check.output;
+  EXPECT_GT(fs::file_size(shot), 10000u) << check.output;
 }
 
 }  // namespace

@@ -1,5 +1,4 @@
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -15,6 +14,7 @@
 #include "semloc/report/svg_plot.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
+#include "support/cli.h"
 #include "support/test_paths.h"
 
 namespace semloc {
@@ -41,17 +41,6 @@ std::vector<uint8_t> base64Decode(const std::string& s) {
     }
   }
   return out;
-}
-
-// The source tree, for scripts/check_report: $SEMLOC_SOURCE_DIR, else the first folder above the
-// built CLI (inside the build folder) or above this file's compiled path that holds the script.
-fs::path repoRoot() {
-  const fs::path script = fs::path("scripts") / "check_report";
-  if (const char* env = std::getenv("SEMLOC_SOURCE_DIR")) return env;
-  for (fs::path p : {fs::absolute(SEMLOC_CLI), fs::absolute(__FILE__)})
-    for (; p.has_relative_path(); p = p.parent_path())
-      if (fs::exists(p / script)) return p;
-  return fs::current_path();
 }
 
 TEST(HtmlReport, Base64KnownVectors) {
@@ -162,15 +151,9 @@ TEST(HtmlReport, RejectsFiguresThatAreNotSelfContained) {
 bool haveChromium() { return fs::exists("/usr/bin/chromium") || std::getenv("CHROMIUM"); }
 
 int runCheck(const fs::path& html, const fs::path& png, std::string* output) {
-  const std::string cmd = (repoRoot() / "scripts" / "check_report").string() + " '" +
-                          html.string() + "' '" + png.string() + "' 1200,2600 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return -1;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) output->append(buf, n);
-  const int status = pclose(p);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const test::CliResult r = test::checkReport(html, png, "1200,2600");
+  *output += r.output;
+  return r.code;
 }
 
 TEST(HtmlReportChromium, RendersWithoutConsoleErrors) {
