@@ -7,6 +7,7 @@
 #include "semloc/localization/sequence_localizer.h"
 #include "support/synth_map_fixture.h"
 #include "support/test_paths.h"
+#include "synth/synth_test_util.h"
 
 namespace semloc {
 namespace {
@@ -16,14 +17,8 @@ constexpr int kSurveyFrames = 80;  // fewer: too sparse a map to localize at all
 
 const test::SynthMapFixture& heavy() {
   static const test::SynthMapFixture f("heavy", [] {
-    SynthOptions o;
-    o.sequences = {"iva_kibo_trans"};
-    o.frames = kQueryFrames;
-    o.map_frames = kSurveyFrames;
-    o.changes = ChangeLevel::kHeavy;
-    o.stats_frames = 0;
-    o.threads = 2;
-    o.texture_dir = test::issReal("").string();
+    SynthOptions o = test::smallSynthOptions({"iva_kibo_trans"}, kQueryFrames, kSurveyFrames);
+    o.changes = ChangeLevel::kHeavy;  // (called only behind SEMLOC_REQUIRE_SHARED: ISS textures)
     return o;
   }());
   return f;

@@ -23,6 +23,7 @@
 #include "support/cli.h"
 #include "support/survey_near.h"
 #include "support/test_paths.h"
+#include "synth/synth_test_util.h"
 
 namespace semloc {
 namespace {
@@ -42,14 +43,8 @@ struct LocalizationFixture {
     dir = std::filesystem::temp_directory_path() /
           ("semloc_localization_fixture_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
-    SynthOptions o;
-    o.sequences = {"td_yaw"};
-    o.frames = kQueryFrames;
-    o.map_frames = kSurveyFrames;
+    SynthOptions o = test::smallSynthOptions({"td_yaw"}, kQueryFrames, kSurveyFrames);
     o.changes = ChangeLevel::kNone;
-    o.stats_frames = 0;
-    o.threads = 2;
-    o.texture_dir = test::haveShared() ? test::issReal("").string() : "";
     generateSynthDataset(o, dir);
     query = readSequence(dir / "td_yaw", {.require_groundtruth = true});
     detections = query.detections;

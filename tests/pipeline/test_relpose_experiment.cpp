@@ -18,6 +18,7 @@
 #include "support/cli.h"
 #include "support/survey_near.h"
 #include "support/test_paths.h"
+#include "synth/synth_test_util.h"
 
 namespace semloc {
 namespace {
@@ -36,14 +37,8 @@ struct RelposeFixture {
     fs::remove_all(dir);
     // As `semloc synth --changes none --sequences td_yaw --frames 4 --map-frames 40
     // --stats-frames 0`.
-    SynthOptions o;
-    o.sequences = {"td_yaw"};
-    o.frames = kQueryFrames;
-    o.map_frames = kSurveyFrames;
+    SynthOptions o = test::smallSynthOptions({"td_yaw"}, kQueryFrames, kSurveyFrames);
     o.changes = ChangeLevel::kNone;
-    o.stats_frames = 0;
-    o.threads = 2;
-    o.texture_dir = test::haveShared() ? test::issReal("").string() : "";
     generateSynthDataset(o, dir / "data");
     // The map (as `semloc map build DATA/map_survey`), of the survey frames near the queries and
     // looking the same way: a small, fast map that covers them.

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "semloc/synth/generator.h"
 #include "support/test_paths.h"
