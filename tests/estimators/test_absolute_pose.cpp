@@ -87,5 +87,42 @@ TEST(AbsolutePose, SameSeedSameResultAndTooFewPoints) {
   EXPECT_FALSE(estimateAbsolutePose(px, X, p.camera, o).success);
 }
 
+// The one refinement: RANSAC without refinement, then refineOnInliers and inlierRmsPx, is
+// exactly estimateAbsolutePose with refinement (the relocalizer times the two apart).
+TEST(AbsolutePose, RefineOnInliersIsTheEstimatorsRefinement) {
+  for (uint32_t seed : {5u, 6u, 7u}) {
+    const Problem p = makeProblem(120, seed, 1.0, 0.3);
+    AbsolutePoseOptions o;
+    o.seed = seed;
+    const auto joint = estimateAbsolutePose(p.pixels, p.points, p.camera, o);
+    AbsolutePoseOptions ransac_only = o;
+    ransac_only.refine = false;
+    auto split = estimateAbsolutePose(p.pixels, p.points, p.camera, ransac_only);
+    const double rms_before = split.rms_px;
+    const bool kept = refineOnInliers(p.pixels, p.points, p.camera, o, split);
+    split.rms_px = inlierRmsPx(p.pixels, p.points, p.camera, split);
+    EXPECT_TRUE(kept) << seed;
+    EXPECT_EQ(split.T_cam_world.matrix(), joint.T_cam_world.matrix()) << seed;
+    EXPECT_EQ(split.inliers, joint.inliers) << seed;
+    EXPECT_EQ(split.num_inliers, joint.num_inliers) << seed;
+    EXPECT_EQ(split.rms_px, joint.rms_px) << seed;
+    // Refinement on 1 px noise lowers the inliers' reprojection RMS.
+    EXPECT_LT(split.rms_px, rms_before) << seed;
+  }
+}
+
+// A pose that would lose more than 10% of its support is not taken; too few inliers: nothing.
+TEST(AbsolutePose, RefineOnInliersKeepsSupport) {
+  const Problem p = makeProblem(60, 9, 0.0, 0.0);
+  AbsolutePoseOptions o;
+  AbsolutePoseResult r;
+  r.T_cam_world = p.T_cam_world;
+  r.inliers.assign(p.pixels.size(), 0);
+  r.num_inliers = 3;
+  EXPECT_FALSE(refineOnInliers(p.pixels, p.points, p.camera, o, r));
+  EXPECT_EQ(r.T_cam_world.matrix(), p.T_cam_world.matrix());
+  EXPECT_EQ(inlierRmsPx(p.pixels, p.points, p.camera, AbsolutePoseResult{}), 0);
+}
+
 }  // namespace
 }  // namespace semloc

@@ -131,6 +131,43 @@ bool refineAbsolutePose(const std::vector<Eigen::Vector2d>& normalized,
   return summary.final_cost <= summary.initial_cost;
 }
 
+bool refineOnInliers(const std::vector<Eigen::Vector2d>& pixels,
+                     const std::vector<Eigen::Vector3d>& points_world, const Camera& camera,
+                     const AbsolutePoseOptions& options, AbsolutePoseResult& result) {
+  if (result.num_inliers < 4) return false;
+  std::vector<Eigen::Vector2d> xn;
+  std::vector<Eigen::Vector3d> Xw;
+  for (size_t i = 0; i < pixels.size(); ++i)
+    if (result.inliers[i]) {
+      xn.push_back(camera.pixelToNormalized(pixels[i]));
+      Xw.push_back(points_world[i]);
+    }
+  Rigid3 T = result.T_cam_world;
+  if (!refineAbsolutePose(xn, Xw, camera.meanFocal(), options.cauchy_px, options.refine_iterations,
+                          T))
+    return false;
+  std::vector<char> inl;
+  const int count = countInliers(camera, T, pixels, points_world, options.inlier_px, &inl);
+  if (count < result.num_inliers * 0.9) return false;  // the refined pose lost support
+  result.T_cam_world = T;
+  result.inliers = std::move(inl);
+  result.num_inliers = count;
+  return true;
+}
+
+double inlierRmsPx(const std::vector<Eigen::Vector2d>& pixels,
+                   const std::vector<Eigen::Vector3d>& points_world, const Camera& camera,
+                   const AbsolutePoseResult& result) {
+  if (result.num_inliers == 0 || result.inliers.size() != pixels.size()) return 0;
+  double sq = 0;
+  for (size_t i = 0; i < pixels.size(); ++i)
+    if (result.inliers[i]) {
+      const double e = reprojectionErrorPx(camera, result.T_cam_world, points_world[i], pixels[i]);
+      sq += e * e;
+    }
+  return std::sqrt(sq / result.num_inliers);
+}
+
 AbsolutePoseResult estimateAbsolutePose(const std::vector<Eigen::Vector2d>& pixels,
                                         const std::vector<Eigen::Vector3d>& points_world,
                                         const Camera& camera, const AbsolutePoseOptions& options) {
@@ -188,33 +225,8 @@ AbsolutePoseResult estimateAbsolutePose(const std::vector<Eigen::Vector2d>& pixe
     return best;
   }
   countInliers(camera, best.T_cam_world, pixels, points_world, options.inlier_px, &best.inliers);
-  if (options.refine) {
-    std::vector<Eigen::Vector2d> xn;
-    std::vector<Eigen::Vector3d> Xw;
-    for (size_t i = 0; i < n; ++i)
-      if (best.inliers[i]) {
-        xn.push_back(normalized[i]);
-        Xw.push_back(points_world[i]);
-      }
-    Rigid3 T = best.T_cam_world;
-    if (refineAbsolutePose(xn, Xw, camera.meanFocal(), options.cauchy_px, options.refine_iterations,
-                           T)) {
-      std::vector<char> inl;
-      const int count = countInliers(camera, T, pixels, points_world, options.inlier_px, &inl);
-      if (count >= best.num_inliers * 0.9) {  // keep the refined pose unless it loses support
-        best.T_cam_world = T;
-        best.inliers = std::move(inl);
-        best.num_inliers = count;
-      }
-    }
-  }
-  double sq = 0;
-  for (size_t i = 0; i < n; ++i)
-    if (best.inliers[i]) {
-      const double e = reprojectionErrorPx(camera, best.T_cam_world, points_world[i], pixels[i]);
-      sq += e * e;
-    }
-  best.rms_px = best.num_inliers ? std::sqrt(sq / best.num_inliers) : 0;
+  if (options.refine) refineOnInliers(pixels, points_world, camera, options, best);
+  best.rms_px = inlierRmsPx(pixels, points_world, camera, best);
   best.success = best.num_inliers >= 4;
   return best;
 }

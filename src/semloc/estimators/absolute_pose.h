@@ -38,6 +38,20 @@ AbsolutePoseResult estimateAbsolutePose(const std::vector<Eigen::Vector2d>& pixe
                                         const std::vector<Eigen::Vector3d>& points_world,
                                         const Camera& camera, const AbsolutePoseOptions& options);
 
+// The refinement step of estimateAbsolutePose, for callers that time it apart (run RANSAC with
+// refine = false, then this): refines result's pose on its inliers (refineAbsolutePose) and
+// keeps the refined pose, with its recounted inliers, unless it has fewer than 90% of the
+// inliers it started from. Returns whether the refined pose was kept. rms_px is not updated.
+bool refineOnInliers(const std::vector<Eigen::Vector2d>& pixels,
+                     const std::vector<Eigen::Vector3d>& points_world, const Camera& camera,
+                     const AbsolutePoseOptions& options, AbsolutePoseResult& result);
+
+// Reprojection RMS (pixels) over result's inliers; 0 without inliers (or without one inlier
+// flag per pixel).
+double inlierRmsPx(const std::vector<Eigen::Vector2d>& pixels,
+                   const std::vector<Eigen::Vector3d>& points_world, const Camera& camera,
+                   const AbsolutePoseResult& result);
+
 // Pose-only refinement (Ceres, Cauchy loss) of T_cam_world on correspondences given as
 // normalised undistorted coordinates; residuals are scaled by `focal` to pixels.
 bool refineAbsolutePose(const std::vector<Eigen::Vector2d>& normalized,

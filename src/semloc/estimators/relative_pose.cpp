@@ -116,6 +116,41 @@ void RelativePoseOptions::Check() const {
           "relative pose: rotation_only_support must be in (0, 1]");
 }
 
+namespace {
+
+// Rounds of refinement on the inliers, each re-scored with the same threshold (OpenCV's RANSAC
+// scores with the squared Sampson distance against threshold^2, as here); a round that fails or
+// leaves fewer than min_matches inliers ends them.
+void refineRounds(const std::vector<Eigen::Vector2d>& x0, const std::vector<Eigen::Vector2d>& x1,
+                  double thr, const RelativePoseOptions& options, RelativePoseResult& r) {
+  for (int round = 0; round < options.refine_rounds; ++round) {
+    std::vector<Eigen::Vector2d> in0, in1;
+    for (size_t i = 0; i < x0.size(); ++i)
+      if (r.inliers[i]) {
+        in0.push_back(x0[i]);
+        in1.push_back(x1[i]);
+      }
+    Eigen::Matrix3d R2 = r.R;
+    Eigen::Vector3d t2 = r.t;
+    if (!refineRelativePose(in0, in1, R2, t2)) break;
+    const Eigen::Matrix3d E2 = essentialFromPose(R2, t2);
+    std::vector<char> inl(x0.size());
+    int count = 0;
+    for (size_t i = 0; i < x0.size(); ++i) {
+      inl[i] = sampsonError(E2, x0[i], x1[i]) < thr;
+      count += inl[i];
+    }
+    if (count < options.min_matches) break;
+    r.R = R2;
+    r.t = t2;
+    r.E = E2;
+    r.inliers = std::move(inl);
+    r.num_inliers = count;
+  }
+}
+
+}  // namespace
+
 RelativePoseResult estimateRelativePose(const std::vector<Eigen::Vector2d>& x0,
                                         const std::vector<Eigen::Vector2d>& x1, double mean_focal,
                                         const RelativePoseOptions& options) {
@@ -168,33 +203,7 @@ RelativePoseResult estimateRelativePose(const std::vector<Eigen::Vector2d>& x0,
   cv::cv2eigen(E, r.E);
   for (size_t i = 0; i < x0.size(); ++i) r.inliers[i] = mask.at<uchar>(static_cast<int>(i)) != 0;
   r.num_inliers = cv::countNonZero(mask);
-  // Refine on the inliers and re-score with the same threshold (OpenCV's RANSAC scores with the
-  // squared Sampson distance against threshold^2, as here).
-  const double thr = options.threshold_px / mean_focal;
-  for (int round = 0; round < options.refine_rounds; ++round) {
-    std::vector<Eigen::Vector2d> in0, in1;
-    for (size_t i = 0; i < x0.size(); ++i)
-      if (r.inliers[i]) {
-        in0.push_back(x0[i]);
-        in1.push_back(x1[i]);
-      }
-    Eigen::Matrix3d R2 = r.R;
-    Eigen::Vector3d t2 = r.t;
-    if (!refineRelativePose(in0, in1, R2, t2)) break;
-    const Eigen::Matrix3d E2 = essentialFromPose(R2, t2);
-    std::vector<char> inl(x0.size());
-    int count = 0;
-    for (size_t i = 0; i < x0.size(); ++i) {
-      inl[i] = sampsonError(E2, x0[i], x1[i]) < thr;
-      count += inl[i];
-    }
-    if (count < options.min_matches) break;
-    r.R = R2;
-    r.t = t2;
-    r.E = E2;
-    r.inliers = std::move(inl);
-    r.num_inliers = count;
-  }
+  refineRounds(x0, x1, options.threshold_px / mean_focal, options, r);
   r.success = r.R.allFinite() && r.t.allFinite();
   return r;
 }

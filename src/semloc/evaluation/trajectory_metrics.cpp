@@ -36,34 +36,40 @@ void TrajectoryEvalOptions::Check() const {
           "evaluation: success bounds must be > 0");
 }
 
-TrajectoryEvaluation evaluateTrajectory(const Trajectory& estimate, const Trajectory& groundtruth,
-                                        const TrajectoryEvalOptions& options) {
-  options.Check();
+namespace {
+
+void requireFinitePoses(const Trajectory& estimate, const Trajectory& groundtruth) {
   if (groundtruth.empty()) throw InputError("evaluation: the ground truth is empty");
   for (const auto* traj : {&estimate, &groundtruth})
     for (const auto& p : *traj)
       if (!p.T_world_cam.matrix().allFinite())
         throw InputError("evaluation: non-finite pose at timestamp " +
                          std::to_string(p.timestamp_ns));
-  TrajectoryEvaluation ev;
-  ev.groundtruth_frames = static_cast<int>(groundtruth.size());
-  ev.estimated_frames = static_cast<int>(estimate.size());
+}
 
-  // Association: each ground-truth frame takes the nearest unused estimate within tolerance.
-  std::multimap<int64_t, size_t> by_time;
-  for (size_t i = 0; i < estimate.size(); ++i) by_time.emplace(estimate[i].timestamp_ns, i);
-  std::vector<size_t> gt_order(groundtruth.size());
-  for (size_t i = 0; i < gt_order.size(); ++i) gt_order[i] = i;
-  std::stable_sort(gt_order.begin(), gt_order.end(), [&](size_t a, size_t b) {
+// Ground-truth frames in time order (ties: file order).
+std::vector<size_t> timeOrder(const Trajectory& groundtruth) {
+  std::vector<size_t> order(groundtruth.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
     return groundtruth[a].timestamp_ns < groundtruth[b].timestamp_ns;
   });
+  return order;
+}
+
+// Association: each ground-truth frame (in time order) takes the nearest unused estimate within
+// the tolerance. Returns the estimate index per ground-truth frame, -1 none.
+std::vector<long> associate(const Trajectory& estimate, const Trajectory& groundtruth,
+                            const std::vector<size_t>& gt_order, int64_t tolerance_ns) {
+  std::multimap<int64_t, size_t> by_time;
+  for (size_t i = 0; i < estimate.size(); ++i) by_time.emplace(estimate[i].timestamp_ns, i);
   std::vector<long> match(groundtruth.size(), -1);
   for (size_t g : gt_order) {
     const int64_t t = groundtruth[g].timestamp_ns;
     auto best = by_time.end();
-    int64_t best_dt = options.max_time_diff_ns + 1;
-    for (auto it = by_time.lower_bound(t - options.max_time_diff_ns);
-         it != by_time.end() && it->first <= t + options.max_time_diff_ns; ++it) {
+    int64_t best_dt = tolerance_ns + 1;
+    for (auto it = by_time.lower_bound(t - tolerance_ns);
+         it != by_time.end() && it->first <= t + tolerance_ns; ++it) {
       const int64_t dt = std::llabs(it->first - t);
       if (dt < best_dt) {
         best_dt = dt;
@@ -75,50 +81,75 @@ TrajectoryEvaluation evaluateTrajectory(const Trajectory& estimate, const Trajec
       by_time.erase(best);
     }
   }
+  return match;
+}
 
-  // Optional alignment of the estimate onto the ground truth (camera centres).
-  Eigen::Matrix4d A = Eigen::Matrix4d::Identity();
-  if (options.align != Alignment::kNone) {
-    std::vector<size_t> pairs;
-    for (size_t g = 0; g < groundtruth.size(); ++g)
-      if (match[g] >= 0) pairs.push_back(g);
-    if (pairs.size() < 3)
-      throw InputError("evaluation: alignment needs at least 3 associated frames");
-    Eigen::Matrix3Xd src(3, pairs.size()), dst(3, pairs.size());
-    for (size_t k = 0; k < pairs.size(); ++k) {
-      src.col(k) = estimate[match[pairs[k]]].T_world_cam.translation();
-      dst.col(k) = groundtruth[pairs[k]].T_world_cam.translation();
-    }
-    A = Eigen::umeyama(src, dst, options.align == Alignment::kSim3);
+// The optional alignment of the estimate onto the ground truth (camera centres), identity for
+// Alignment::kNone.
+Eigen::Matrix4d alignment(const Trajectory& estimate, const Trajectory& groundtruth,
+                          const std::vector<long>& match, Alignment align) {
+  if (align == Alignment::kNone) return Eigen::Matrix4d::Identity();
+  std::vector<size_t> pairs;
+  for (size_t g = 0; g < groundtruth.size(); ++g)
+    if (match[g] >= 0) pairs.push_back(g);
+  if (pairs.size() < 3)
+    throw InputError("evaluation: alignment needs at least 3 associated frames");
+  Eigen::Matrix3Xd src(3, pairs.size()), dst(3, pairs.size());
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    src.col(k) = estimate[match[pairs[k]]].T_world_cam.translation();
+    dst.col(k) = groundtruth[pairs[k]].T_world_cam.translation();
   }
+  return Eigen::umeyama(src, dst, align == Alignment::kSim3);
+}
+
+// The error of an aligned estimate against its ground-truth frame.
+FrameError frameError(const Rigid3& E, const StampedPose& G, const Eigen::Matrix4d& A,
+                      const Eigen::Matrix3d& A_rot, const TrajectoryEvalOptions& options) {
+  FrameError f;
+  f.timestamp_ns = G.timestamp_ns;
+  const Eigen::Vector3d c = A.topLeftCorner<3, 3>() * E.translation() + A.topRightCorner<3, 1>();
+  const Eigen::Matrix3d R = A_rot * E.linear();
+  f.estimated = true;
+  f.position_m = (c - G.T_world_cam.translation()).norm();
+  f.rotation_deg = rotationErrorDeg(R, G.T_world_cam.linear());
+  // "Within" the bounds, inclusive; the 1e-9 absorbs rounding, so that a rotation of
+  // exactly 5 deg counts as within 5 deg.
+  f.success = f.position_m <= options.success_position_m + 1e-9 &&
+              f.rotation_deg <= options.success_rotation_deg + 1e-9;
+  return f;
+}
+
+}  // namespace
+
+TrajectoryEvaluation evaluateTrajectory(const Trajectory& estimate, const Trajectory& groundtruth,
+                                        const TrajectoryEvalOptions& options) {
+  options.Check();
+  requireFinitePoses(estimate, groundtruth);
+  TrajectoryEvaluation ev;
+  ev.groundtruth_frames = static_cast<int>(groundtruth.size());
+  ev.estimated_frames = static_cast<int>(estimate.size());
+  const std::vector<size_t> gt_order = timeOrder(groundtruth);
+  const std::vector<long> match =
+      associate(estimate, groundtruth, gt_order, options.max_time_diff_ns);
+  const Eigen::Matrix4d A = alignment(estimate, groundtruth, match, options.align);
   ev.alignment = A;
   ev.alignment_scale = std::cbrt(A.topLeftCorner<3, 3>().determinant());
   const Eigen::Matrix3d A_rot = A.topLeftCorner<3, 3>() / ev.alignment_scale;
-
   std::vector<double> ape, are;
   for (size_t g : gt_order) {
-    FrameError f;
-    f.timestamp_ns = groundtruth[g].timestamp_ns;
-    if (match[g] >= 0) {
-      const Rigid3& E = estimate[match[g]].T_world_cam;
-      const Rigid3& G = groundtruth[g].T_world_cam;
-      const Eigen::Vector3d c =
-          A.topLeftCorner<3, 3>() * E.translation() + A.topRightCorner<3, 1>();
-      const Eigen::Matrix3d R = A_rot * E.linear();
-      f.estimated = true;
-      f.position_m = (c - G.translation()).norm();
-      f.rotation_deg = rotationErrorDeg(R, G.linear());
-      // "Within" the bounds, inclusive; the 1e-9 absorbs rounding, so that a rotation of
-      // exactly 5 deg counts as within 5 deg.
-      f.success = f.position_m <= options.success_position_m + 1e-9 &&
-                  f.rotation_deg <= options.success_rotation_deg + 1e-9;
-      ape.push_back(f.position_m);
-      are.push_back(f.rotation_deg);
-      ++ev.associated;
-      ev.successes += f.success;
-    } else {
+    if (match[g] < 0) {
       ++ev.missing;
+      FrameError f;
+      f.timestamp_ns = groundtruth[g].timestamp_ns;
+      ev.frames.push_back(f);
+      continue;
     }
+    const FrameError f =
+        frameError(estimate[match[g]].T_world_cam, groundtruth[g], A, A_rot, options);
+    ape.push_back(f.position_m);
+    are.push_back(f.rotation_deg);
+    ++ev.associated;
+    ev.successes += f.success;
     ev.frames.push_back(f);
   }
   ev.ape_m = ErrorStats::of(ape);

@@ -5,18 +5,18 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <iomanip>
 #include <mutex>
 #include <sstream>
 
-#include "semloc/evaluation/error_stats.h"
 #include "semloc/geometry/pose.h"
 #include "semloc/io/image.h"
 #include "semloc/io/trajectory.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
 #include "semloc/util/random.h"
+#include "semloc/util/statistics.h"
+#include "semloc/util/stopwatch.h"
 
 namespace semloc {
 
@@ -91,9 +91,9 @@ LocalizationSummary summarize(const SequenceLocalization& s, double bound_m, dou
       ++out.confidently_wrong;
   }
   out.success_rate = out.with_groundtruth ? double(out.within_bounds) / out.with_groundtruth : 0;
-  out.median_error_m = ErrorStats::of(em).median;
-  out.median_error_deg = ErrorStats::of(ed).median;
-  out.median_total_ms = ErrorStats::of(ms).median;
+  out.median_error_m = median(em);
+  out.median_error_deg = median(ed);
+  out.median_total_ms = median(ms);
   return out;
 }
 
@@ -101,7 +101,7 @@ SequenceLocalization localizeSequence(const Localizer& localizer, const Sequence
                                       const DetectionSet* detections, int threads,
                                       const LocalizeProgress& progress) {
   require(threads >= 0, "localize: threads must be >= 0 (0 = all cores)");
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch wall;
   SequenceLocalization out;
   const size_t n = sequence.frames.size();
   out.frames.resize(n);
@@ -138,7 +138,7 @@ SequenceLocalization localizeSequence(const Localizer& localizer, const Sequence
     tbb::task_arena arena(threads == 0 ? tbb::task_arena::automatic : threads);
     arena.execute([&] { tbb::parallel_for(size_t{0}, n, [&](size_t i) { one(i); }); });
   }
-  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.wall_seconds = wall.seconds();
   return out;
 }
 

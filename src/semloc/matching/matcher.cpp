@@ -40,70 +40,9 @@ std::unique_ptr<cv::flann::Index> buildFloatIndex(const cv::Mat& descriptors_f32
   return index;
 }
 
-namespace {
-
-// Returns, for each row of `query`, its two nearest rows of `train` (indices, distances);
-// index -1 when absent.
-void knn2(const cv::Mat& query, const cv::Mat& train, int norm, const MatcherOptions& o,
-          cv::Mat& indices, cv::Mat& dists) {
-  indices = cv::Mat(query.rows, 2, CV_32S, cv::Scalar(-1));
-  dists = cv::Mat(query.rows, 2, CV_32F, cv::Scalar(std::numeric_limits<float>::max()));
-  if (query.rows == 0 || train.rows == 0) return;
-  const int k = std::min(2, train.rows);
-  if (norm == cv::NORM_HAMMING || norm == cv::NORM_HAMMING2) {
-    cv::BFMatcher bf(norm);
-    std::vector<std::vector<cv::DMatch>> knn;
-    bf.knnMatch(query, train, knn, k);
-    for (int i = 0; i < query.rows; ++i)
-      for (size_t j = 0; j < knn[i].size(); ++j) {
-        indices.at<int>(i, static_cast<int>(j)) = knn[i][j].trainIdx;
-        dists.at<float>(i, static_cast<int>(j)) = knn[i][j].distance;
-      }
-    return;
-  }
-  cv::Mat q, t;
-  query.convertTo(q, CV_32F);
-  train.convertTo(t, CV_32F);
-  cv::Mat idx(query.rows, k, CV_32S), d(query.rows, k, CV_32F);
-  const auto index = buildFloatIndex(t, o);
-  index->knnSearch(
-      q, idx, d, k,
-      t.rows <= 64 ? cv::flann::SearchParams() : cv::flann::SearchParams(o.flann_checks));
-  for (int i = 0; i < query.rows; ++i)
-    for (int j = 0; j < k; ++j) {
-      indices.at<int>(i, j) = idx.at<int>(i, j);
-      dists.at<float>(i, j) = std::sqrt(std::max(0.f, d.at<float>(i, j)));  // FLANN: squared L2
-    }
-}
-
-std::vector<cv::DMatch> ratioMatches(const cv::Mat& indices, const cv::Mat& dists, double ratio) {
-  std::vector<cv::DMatch> out;
-  for (int i = 0; i < indices.rows; ++i) {
-    const int j0 = indices.at<int>(i, 0), j1 = indices.at<int>(i, 1);
-    if (j0 < 0 || j1 < 0) continue;  // the ratio test needs a second neighbour
-    const float d0 = dists.at<float>(i, 0), d1 = dists.at<float>(i, 1);
-    if (d0 < ratio * d1) out.emplace_back(i, j0, d0);
-  }
-  return out;
-}
-
-}  // namespace
-
 std::vector<cv::DMatch> matchDescriptors(const cv::Mat& d0, const cv::Mat& d1, int norm,
                                          const MatcherOptions& options) {
-  options.Check();
-  require(d0.empty() || d1.empty() || d0.cols == d1.cols,
-          "matchDescriptors: descriptor widths differ");
-  cv::Mat idx, dist;
-  knn2(d0, d1, norm, options, idx, dist);
-  auto matches = ratioMatches(idx, dist, options.ratio);
-  if (options.mutual && !matches.empty()) {
-    cv::Mat ridx, rdist;
-    knn2(d1, d0, norm, options, ridx, rdist);
-    std::erase_if(matches,
-                  [&](const cv::DMatch& m) { return ridx.at<int>(m.trainIdx, 0) != m.queryIdx; });
-  }
-  return matches;
+  return matchDescriptors(d0, {}, d1, {}, norm, options);
 }
 
 std::vector<cv::DMatch> matchSubsets(const cv::Mat& d0, const std::vector<int>& rows0,
@@ -253,15 +192,17 @@ std::vector<cv::DMatch> matchDescriptors(const cv::Mat& d0, const std::vector<in
                                          const cv::Mat& d1, const std::vector<int8_t>& signs1,
                                          int norm, const MatcherOptions& options) {
   options.Check();
+  require(d0.empty() || d1.empty() || d0.cols == d1.cols,
+          "matchDescriptors: descriptor widths differ");
   const bool use = options.laplacian_sign && !signs0.empty() && !signs1.empty();
-  if (!use) return matchDescriptors(d0, d1, norm, options);
-  require(signs0.size() == static_cast<size_t>(d0.rows) &&
-              signs1.size() == static_cast<size_t>(d1.rows),
+  require(!use || (signs0.size() == static_cast<size_t>(d0.rows) &&
+                   signs1.size() == static_cast<size_t>(d1.rows)),
           "matchDescriptors: one Laplacian sign per descriptor row expected");
-  const FrameMatcher train(d1, norm, options, signs1);
-  if (!options.mutual) return train.match(d0, signs0);
-  const FrameMatcher back(d0, norm, options, signs0);
-  return train.match(d0, signs0, &back);
+  const std::vector<int8_t> none;
+  const FrameMatcher train(d1, norm, options, use ? signs1 : none);
+  if (!options.mutual) return train.match(d0, use ? signs0 : none);
+  const FrameMatcher back(d0, norm, options, use ? signs0 : none);
+  return train.match(d0, use ? signs0 : none, &back);
 }
 
 }  // namespace semloc

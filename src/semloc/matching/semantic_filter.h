@@ -15,6 +15,12 @@ std::vector<cv::DMatch> filterClassConsistent(const std::vector<cv::DMatch>& mat
                                               const std::vector<LabelSet>& labels0,
                                               const std::vector<LabelSet>& labels1);
 
+// The relocalizer's class rule (2D-3D): a query keypoint may match a landmark only when it
+// carries the landmark's class; unlabelled landmarks (class_id -1) never pass.
+inline bool landmarkClassConsistent(LabelSet query_labels, int landmark_class) {
+  return landmark_class >= 0 && hasLabel(query_labels, landmark_class);
+}
+
 // Segmentation as pre-processing: for each class in `classes`, matches the keypoints labelled
 // with it in image 0 against those labelled with it in image 1 (ratio test within the class),
 // and pools the results. A pair found through several classes is kept once (the closest);

@@ -1,0 +1,39 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <vector>
+
+#include "semloc/map/sparse_map.h"
+#include "semloc/matching/matcher.h"
+
+namespace semloc {
+
+// The map keypoints of one frame that a query may match, those with a landmark (optionally only
+// landmarks of some classes), behind the one k-NN matcher (matching/FrameMatcher), built once.
+class LandmarkIndex {
+ public:
+  LandmarkIndex() = default;
+  // class_filter: keep landmarks whose class bit is set (unlabelled landmarks never pass);
+  // nullopt keeps every landmark.
+  LandmarkIndex(const SparseMap& map, int frame, const std::optional<uint64_t>& class_filter,
+                const MatcherOptions& options);
+
+  // Ratio-test matches of the query rows: queryIdx = query row, trainIdx = map keypoint index
+  // of the frame, in query row order. `reverse` (options.mutual): the query rows' FrameMatcher.
+  std::vector<cv::DMatch> match(const cv::Mat& query, const FrameMatcher* reverse = nullptr) const;
+  bool empty() const { return keypoints_.empty(); }
+
+ private:
+  std::vector<int> keypoints_;  // map keypoint index per row of the matcher
+  std::unique_ptr<FrameMatcher> matcher_;
+};
+
+// One LandmarkIndex per map frame.
+std::vector<LandmarkIndex> buildLandmarkIndexes(const SparseMap& map,
+                                                const std::optional<uint64_t>& class_filter,
+                                                const MatcherOptions& options);
+
+}  // namespace semloc

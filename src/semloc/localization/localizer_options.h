@@ -1,0 +1,47 @@
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+
+#include "semloc/estimators/absolute_pose.h"
+#include "semloc/localization/localization_mode.h"
+#include "semloc/matching/matcher.h"
+
+namespace semloc {
+
+struct LocalizerOptions {
+  LocalizationMode mode = LocalizationMode::kSemantic;
+  int candidates = 20;  // vocabulary-tree candidates matched (ranked by landmark matches)
+  // 2D-3D matching (matching/FrameMatcher): ratio test, mutual check, FLANN. The map stores no
+  // Laplacian signs, so laplacian_sign must stay off here (Check() says so).
+  MatcherOptions matcher{.ratio = 0.7, .laplacian_sign = false};
+  int early_break_landmarks = 100;  // stop matching candidates after this many landmarks (0 = off)
+  // Candidates must lie near the best-scored one (camera centres within this many metres and
+  // optical axes within this many degrees): a query is in one place, and far candidates only
+  // bring matches of look-alike objects elsewhere (the module's mirrored walls). 0 = off
+  // (Astrobee: every candidate).
+  double neighbourhood_m = 1.0;
+  double neighbourhood_deg = 40;
+  bool essential_check = false;   // per candidate: keep only matches consistent with an E
+  double essential_px = 2.0;      // its inlier bound (pixels)
+  int essential_min_inliers = 8;  // candidates with fewer E inliers are dropped
+  AbsolutePoseOptions ransac;     // 3 px, 1000 iterations, Cauchy refinement
+  int min_inliers = 10;           // success bound
+  int fallback_inliers = 20;      // semantic-fallback: accept the semantic pose at this many
+  // semantic-fallback, beyond the issue: a semantic pose with >= fallback_inliers inliers is
+  // checked against the whole image: the unlabelled matches are added as below T and RANSAC
+  // runs on the union; the semantic pose stands when its inliers among the union's
+  // correspondences are >= this share of the union pose's inliers, else the union pose is taken
+  // (look-alike objects of the opposite wall give consistent wrong semantic poses). 0 = off.
+  double fallback_agreement = 0.5;
+  uint64_t seed = 0;             // per-query RANSAC seed (the batch runner mixes in the frame)
+  bool force_extractor = false;  // allow extractor settings other than the map's
+  // Fill LocalizationResult's picture fields (query keypoints, best map frame, its 2D-2D
+  // correspondences). Off by default: the hot path is unchanged.
+  bool keep_matches = false;
+
+  void Check() const;  // throws OptionError
+  nlohmann::json toJson() const;
+};
+
+}  // namespace semloc

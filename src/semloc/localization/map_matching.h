@@ -1,0 +1,80 @@
+#pragma once
+
+#include <memory>
+#include <opencv2/core.hpp>
+#include <unordered_set>
+#include <vector>
+
+#include "semloc/localization/landmark_index.h"
+#include "semloc/localization/localizer_options.h"
+#include "semloc/localization/query_features.h"
+#include "semloc/map/sparse_map.h"
+#include "semloc/retrieval/vocab_tree.h"
+
+namespace semloc {
+
+// A 2D-3D correspondence: query keypoint, landmark, and the map frame and keypoint it came
+// through.
+struct Correspondence2D3D {
+  int query = -1, landmark = -1, frame = -1, map_keypoint = -1;
+};
+
+// The correspondences found through one retrieved map frame.
+struct CandidateMatches {
+  int frame = -1;
+  int order = 0;  // retrieval rank
+  std::vector<Correspondence2D3D> corrs;
+};
+
+// The map frames to match, in order: the frame and its retrieval rank.
+struct Candidate {
+  int frame = -1;
+  int order = 0;
+};
+
+// One set of query keypoints to match against the map, with what matching it needs.
+struct QueryMatchSet {
+  std::vector<int> rows;                  // query keypoint per row
+  cv::Mat descriptors;                    // their descriptors (CV_32F for float features)
+  bool class_rule = false;                // keep a match only when landmarkClassConsistent
+  std::unique_ptr<FrameMatcher> reverse;  // the rows' own matcher (MatcherOptions::mutual)
+};
+QueryMatchSet makeQueryMatchSet(const QueryFeatures& query, const std::vector<int>& rows,
+                                bool class_rule, const MatcherOptions& options);
+
+// Stage 2: the vocabulary tree's best frames for the query descriptors, keeping only those near
+// the best-scored one (LocalizerOptions::neighbourhood_m / _deg), in retrieval order.
+std::vector<Candidate> retrieveCandidates(const SparseMap& map, const cv::Mat& descriptors,
+                                          const LocalizerOptions& options);
+
+// Everything matchToMap needs besides the set and the frame.
+struct MapMatchContext {
+  const SparseMap& map;
+  const QueryFeatures& query;
+  const LocalizerOptions& options;
+  uint64_t seed = 0;  // the essential check's RANSAC seed
+};
+
+// Stage 3 for one candidate: the set's ratio-test matches to the frame's landmark keypoints,
+// the class rule when the set asks for it, then (LocalizerOptions::essential_check) only the
+// matches consistent with an essential matrix.
+CandidateMatches matchToMap(const MapMatchContext& ctx, const QueryMatchSet& set,
+                            const LandmarkIndex& index, const Candidate& candidate);
+
+// matchToMap over candidates in order, stopping once the matches reach
+// LocalizerOptions::early_break_landmarks distinct landmarks.
+std::vector<CandidateMatches> matchCandidates(const MapMatchContext& ctx, const QueryMatchSet& set,
+                                              const std::vector<LandmarkIndex>& indexes,
+                                              const std::vector<Candidate>& candidates);
+
+// Landmarks and query keypoints already used by aggregated correspondences.
+struct UsedKeys {
+  std::unordered_set<int> landmarks, queries;
+};
+
+// Candidates ranked by their correspondence count (ties: the given order); appends each
+// correspondence whose landmark and query keypoint are both still unused to `out`.
+void aggregateCorrespondences(std::vector<CandidateMatches> candidates,
+                              std::vector<Correspondence2D3D>& out, UsedKeys& used);
+
+}  // namespace semloc

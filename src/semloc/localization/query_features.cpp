@@ -1,0 +1,54 @@
+#include "semloc/localization/query_features.h"
+
+namespace semloc {
+
+cv::Mat queryMask(ModeStrategy::Mask rule, const std::vector<Detection>& detections, cv::Size size,
+                  const ClassMasks& classes) {
+  switch (rule) {
+    case ModeStrategy::Mask::kWholeImage:
+      return {};
+    case ModeStrategy::Mask::kStaticBoxes:
+      return maskFromDetections(detections, size, classes.statik);
+    case ModeStrategy::Mask::kOutsideMovable:
+      return ~maskFromDetections(detections, size, classes.movable);
+    case ModeStrategy::Mask::kStaticOrUnboxed:
+      return maskFromDetections(detections, size, classes.statik) |
+             ~maskFromDetections(detections, size, classes.movable);
+  }
+  return {};
+}
+
+void splitMatchSets(ModeStrategy::Primary rule, const ClassMasks& classes, QueryFeatures& q) {
+  q.primary.clear();
+  q.additions.clear();
+  for (int i = 0; i < static_cast<int>(q.labels.size()); ++i) {
+    const LabelSet l = q.labels[i];
+    switch (rule) {
+      case ModeStrategy::Primary::kAll:
+        q.primary.push_back(i);
+        break;
+      case ModeStrategy::Primary::kNotMovable:
+        if (!(l & classes.movable)) q.primary.push_back(i);
+        break;
+      case ModeStrategy::Primary::kStaticLabelled:
+        if (l & classes.statik)
+          q.primary.push_back(i);
+        else if (l == 0)
+          q.additions.push_back(i);
+        break;
+    }
+  }
+}
+
+QueryFeatures extractQueryFeatures(const cv::Mat& gray, const std::vector<Detection>& detections,
+                                   const FeatureExtractor& extractor, const ModeStrategy& mode,
+                                   const ClassMasks& classes) {
+  QueryFeatures q;
+  const cv::Mat mask = queryMask(mode.mask, detections, gray.size(), classes);
+  if (mask.empty() || cv::countNonZero(mask) > 0) q.features = extractor.extract(gray, mask);
+  q.labels = labelKeypoints(q.features.keypoints, detections);
+  splitMatchSets(mode.primary, classes, q);
+  return q;
+}
+
+}  // namespace semloc
