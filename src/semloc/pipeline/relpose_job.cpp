@@ -9,7 +9,7 @@
 #include "semloc/evaluation/error_stats.h"
 #include "semloc/io/calibration.h"
 #include "semloc/io/image.h"
-#include "semloc/io/trajectory.h"
+#include "semloc/io/pose_lookup.h"
 #include "semloc/report/draw_matches.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
@@ -42,60 +42,21 @@ std::vector<std::pair<std::string, std::string>> readPairs(const fs::path& path)
 
 namespace {
 
-// Looks up poses by image name: exact name, bare file name, or (for trajectories) the timestamp
-// from an image list (gray.txt beside or above the images) or from a numeric file stem.
-class PoseLookup {
- public:
-  PoseLookup(const fs::path& poses, const fs::path& images_dir) : source_(poses.string()) {
-    if (looksLikeTrajectory(poses)) {
-      for (const auto& p : readTrajectory(poses)) by_time_[p.timestamp_ns] = p.T_world_cam;
-      for (const fs::path& d : {images_dir, images_dir.parent_path()}) {
-        std::error_code ec;
-        if (fs::exists(d / "gray.txt", ec)) {
-          for (const auto& [t, name] : readImageList(d / "gray.txt")) {
-            time_of_[name] = t;
-            time_of_[fs::path(name).filename().string()] = t;
-          }
-          break;
-        }
-      }
-    } else {
-      for (const auto& [name, T] : readNamedPoses(poses)) {
-        by_name_[name] = T;
-        by_name_[fs::path(name).filename().string()] = T;
-      }
+// The ground-truth poses of the pairs: exact name or bare file name (of the image and of the
+// pose's name), or (for trajectories) the exact timestamp from an image list (gray.txt beside or
+// above the images) or from a numeric file stem.
+PoseLookup pairPoses(const fs::path& poses, const fs::path& images_dir) {
+  PoseLookup lookup(poses, {.index_bare_pose_names = true, .interpolate = false});
+  if (!lookup.isTrajectory()) return lookup;
+  for (const fs::path& d : {images_dir, images_dir.parent_path()}) {
+    std::error_code ec;
+    if (fs::exists(d / "gray.txt", ec)) {
+      lookup.addImageList(d / "gray.txt");
+      break;
     }
   }
-
-  std::optional<Rigid3> find(const std::string& name) const {
-    const std::string bare = fs::path(name).filename().string();
-    if (!by_name_.empty()) {
-      for (const auto& key : {name, bare})
-        if (auto it = by_name_.find(key); it != by_name_.end()) return it->second;
-      return std::nullopt;
-    }
-    std::optional<int64_t> t;
-    for (const auto& key : {name, bare})
-      if (auto it = time_of_.find(key); it != time_of_.end()) t = it->second;
-    if (!t) {
-      try {
-        t = parseTimestamp(fs::path(name).stem().string());
-      } catch (const InputError&) {
-      }
-    }
-    if (!t) return std::nullopt;
-    if (auto it = by_time_.find(*t); it != by_time_.end()) return it->second;
-    return std::nullopt;
-  }
-
-  const std::string& source() const { return source_; }
-
- private:
-  std::string source_;
-  std::map<std::string, Rigid3> by_name_;
-  std::map<int64_t, Rigid3> by_time_;
-  std::map<std::string, int64_t> time_of_;
-};
+  return lookup;
+}
 
 RelposeGroupStats groupStats(const std::vector<RelposePairRecord>& records, bool rotation_only) {
   RelposeGroupStats g;
@@ -258,7 +219,7 @@ RelposeSummary runRelposeJob(const RelposeJob& job,
                      "' needs detections (--detections FILE)");
   }
   std::optional<PoseLookup> poses;
-  if (job.poses) poses.emplace(*job.poses, job.images_dir);
+  if (job.poses) poses.emplace(pairPoses(*job.poses, job.images_dir));
 
   RelposeSummary summary;
   summary.mode = twoViewModeName(job.options.mode);
