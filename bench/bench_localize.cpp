@@ -18,6 +18,7 @@
 #include "semloc/io/dataset.h"
 #include "semloc/io/image.h"
 #include "semloc/localization/sequence_localizer.h"
+#include "semloc/map/map_file.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/util/random.h"
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "semloc/evaluation/map_accuracy.h"
+#include "semloc/map/map_file.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/synth/generator.h"
 #include "semloc/synth/scene.h"

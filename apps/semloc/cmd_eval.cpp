@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "semloc/evaluation/run_tables.h"
 #include "semloc/evaluation/trajectory_metrics.h"
+#include "semloc/map/map_file.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/pipeline/relpose_experiment.h"
 #include "semloc/util/atomic_file.h"

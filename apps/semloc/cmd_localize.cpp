@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "semloc/io/dataset.h"
 #include "semloc/localization/sequence_localizer.h"
+#include "semloc/map/map_file.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/util/error.h"
 

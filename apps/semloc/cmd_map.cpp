@@ -7,6 +7,8 @@
 
 #include "commands.h"
 #include "semloc/map/map_builder.h"
+#include "semloc/map/map_file.h"
+#include "semloc/map/map_ops.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"

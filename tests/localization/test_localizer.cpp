@@ -17,6 +17,7 @@
 #include "semloc/io/image.h"
 #include "semloc/localization/sequence_localizer.h"
 #include "semloc/map/map_builder.h"
+#include "semloc/map/map_file.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/synth/generator.h"
 #include "semloc/util/error.h"

@@ -11,6 +11,8 @@
 #include "map/synthetic_scene.h"
 #include "semloc/features/extractor.h"
 #include "semloc/map/map_builder.h"
+#include "semloc/map/map_file.h"
+#include "semloc/map/map_ops.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/semantic/labels.h"
 #include "semloc/util/atomic_file.h"

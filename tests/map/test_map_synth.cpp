@@ -10,6 +10,7 @@
 
 #include "semloc/evaluation/map_accuracy.h"
 #include "semloc/map/map_builder.h"
+#include "semloc/map/map_file.h"
 #include "semloc/synth/generator.h"
 #include "semloc/synth/scene.h"
 #include "semloc/util/atomic_file.h"

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "semloc/map/map_file.h"
+#include "semloc/map/map_ops.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/util/error.h"
 

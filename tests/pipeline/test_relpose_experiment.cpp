@@ -10,6 +10,7 @@
 
 #include "semloc/io/dataset.h"
 #include "semloc/map/map_builder.h"
+#include "semloc/map/map_file.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/pipeline/relpose_experiment.h"
 #include "semloc/synth/generator.h"

@@ -4,6 +4,7 @@
 #include <numeric>
 #include <random>
 
+#include "semloc/map/map_file.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/retrieval/vocab_tree.h"
 #include "semloc/util/atomic_file.h"

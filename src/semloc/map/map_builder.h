@@ -1,53 +1,19 @@
 #pragma once
 
 #include <cstdint>
-#include <filesystem>
-#include <functional>
 #include <nlohmann/json.hpp>
-#include <optional>
 #include <string>
-#include <utility>
 #include <vector>
 
-#include "semloc/camera/camera.h"
 #include "semloc/estimators/triangulation.h"
 #include "semloc/features/extractor.h"
+#include "semloc/map/build_run.h"
+#include "semloc/map/map_sequence.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/matching/matcher.h"
 #include "semloc/retrieval/vocab_tree.h"
-#include "semloc/semantic/detections.h"
 
 namespace semloc {
-
-// Where a mapping sequence comes from. With only `dir`, the Astrobee dataset layout:
-//   dir/gray.txt ("timestamp_ns gray/<ts>.png"), dir/groundtruth.txt (TUM, camera-to-world),
-//   dir/undistorted_calib.txt, dir/detections.json (optional).
-// Otherwise any images with a pose file and a camera file: `images` (a folder: every .png/.jpg
-// in name order, or an image list like gray.txt), `poses` (a TUM trajectory matched by the
-// list's timestamps, or "name tx ty tz qx qy qz qw" lines), `camera`.
-struct SequenceSource {
-  std::filesystem::path dir;
-  std::optional<std::filesystem::path> images, poses, camera, detections;
-};
-
-struct SequenceImage {
-  std::string name;  // key as listed (detections and map frames use it)
-  std::filesystem::path path;
-  int64_t timestamp_ns = 0;
-  Rigid3 T_world_cam = Rigid3::Identity();
-};
-
-struct MapSequence {
-  std::vector<SequenceImage> images;
-  Camera camera;
-  std::string camera_source;
-  std::optional<DetectionSet> detections;
-  std::string detections_source;
-};
-
-// Loads the list, the poses (exact timestamp, else interpolated between neighbours), the camera
-// and the detections. Throws InputError naming the file.
-MapSequence loadMapSequence(const SequenceSource& source);
 
 struct MapBuildOptions {
   ExtractorOptions extractor;
@@ -103,11 +69,12 @@ struct MapBuildResult {
   MapBuildStats stats;
 };
 
-// progress(stage, done, total); called from one thread at a time (serialised), done increasing.
-using BuildProgress = std::function<void(const std::string&, size_t, size_t)>;
-
 // Builds a map from a sequence with known poses. `vocabulary`, when given, is used instead of
 // training one on the map's descriptors. Deterministic: the same inputs give the same map.
+// The stages, in order: surveyPoses, selectKeyframes (keyframes.h); extractFeatures
+// (map_features.h); trainVocabulary, selectPairs, matchAndVerify (image_pairs.h); buildTracks
+// (tracks.h); triangulate, bundleAdjustMap, checkLandmarks (map_points.h); labelLandmarks,
+// linkLandmarks (landmark_labels.h); with keep static, pruneMap (map_ops.h).
 MapBuildResult buildMap(const MapSequence& sequence, const MapBuildOptions& options,
                         const VocabularyTree* vocabulary = nullptr,
                         const BuildProgress& progress = {});

@@ -2,7 +2,6 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -18,9 +17,6 @@
 
 namespace semloc {
 
-// Version of the map file format (map.proto); files of other versions are refused.
-constexpr uint32_t kMapFormatVersion = 1;
-
 // One keyframe of the map.
 struct MapFrame {
   std::string name;  // image key as listed (e.g. "gray/1561133532.png")
@@ -32,6 +28,10 @@ struct MapFrame {
   std::vector<int> landmark;     // per keypoint: landmark index, -1 none
 
   size_t size() const { return keypoints.size(); }
+  // Bytes per descriptor row.
+  int descriptorBytes() const {
+    return static_cast<int>(descriptors.cols * descriptors.elemSize());
+  }
 };
 
 struct Observation {
@@ -48,18 +48,10 @@ struct Landmark {
   std::vector<Observation> observations;
 };
 
-// Bytes of each part of a serialized map (what `semloc map info` prints).
-struct MapSectionBytes {
-  size_t header = 0;  // camera, extractor, classes, build settings, envelope
-  size_t frame_meta = 0, keypoints = 0, descriptors = 0, labels = 0, keypoint_landmarks = 0;
-  size_t landmarks = 0, vocabulary = 0, database = 0;
-  size_t total = 0;
-  nlohmann::json toJson() const;
-};
-
 // A sparse map: keyframes with keypoints, descriptors, labels and their landmarks; triangulated
 // landmarks with class and vote share; a vocabulary tree and its retrieval database over the
-// frames. Once built or loaded it is read-only: every const member is safe to call from many
+// frames (saved and loaded by map_file.h, pruned and summarised by map_ops.h). Once built or
+// loaded it is read-only: every const member is safe to call from many
 // threads at once.
 class SparseMap {
  public:
@@ -94,27 +86,5 @@ class SparseMap {
 // Localizing with other extractor settings than the map's is refused: throws OptionError
 // naming both settings unless they are equal or `force` is set.
 void requireMapExtractor(const SparseMap& map, const ExtractorOptions& options, bool force = false);
-
-// Writes the map atomically (temporary file + rename). Throws InputError.
-void saveMap(const std::filesystem::path& path, const SparseMap& map);
-// Reads and validates a map; throws InputError naming the file and the problem.
-SparseMap loadMap(const std::filesystem::path& path);
-// The serialized bytes (what saveMap writes) and their parser (`source` names the input).
-std::string serializeMap(const SparseMap& map);
-SparseMap parseMap(const std::string& bytes, const std::string& source);
-MapSectionBytes mapSectionBytes(const SparseMap& map);
-
-// A vocabulary alone, so that one vocabulary serves many maps.
-void saveVocabulary(const std::filesystem::path& path, const VocabularyTree& vocabulary);
-VocabularyTree loadVocabulary(const std::filesystem::path& path);
-
-// The semantic map from a full one: keeps keypoints with a label in `class_mask` and landmarks
-// whose class is in it (observations restricted to kept keypoints; landmarks left with fewer
-// than two observations dropped), remaps indices and rebuilds the retrieval database.
-SparseMap pruneMap(const SparseMap& map, uint64_t class_mask, const std::string& keep_name);
-
-// Text summary: frames, landmarks, observations, per-class counts, bytes per section.
-nlohmann::json mapInfo(const SparseMap& map);
-std::string mapInfoText(const SparseMap& map);
 
 }  // namespace semloc

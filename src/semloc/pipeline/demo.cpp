@@ -10,6 +10,8 @@
 #include "semloc/evaluation/run_tables.h"
 #include "semloc/io/dataset.h"
 #include "semloc/localization/sequence_localizer.h"
+#include "semloc/map/map_file.h"
+#include "semloc/map/map_ops.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/pipeline/demo_report.h"
 #include "semloc/pipeline/relpose_experiment.h"

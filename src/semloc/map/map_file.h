@@ -1,0 +1,43 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "semloc/map/sparse_map.h"
+#include "semloc/retrieval/vocab_tree.h"
+
+namespace semloc {
+
+// Version of the map file format (map.proto); files of other versions are refused.
+constexpr uint32_t kMapFormatVersion = 1;
+
+// A map file is a proto::MapFile envelope (magic, version, kind, FNV-1a 64 checksum of the
+// payload) around a serialized proto::MapData; a vocabulary file the same around a
+// proto::VocabularyData.
+
+// Writes the map atomically (temporary file + rename). Throws InputError.
+void saveMap(const std::filesystem::path& path, const SparseMap& map);
+// Reads and validates a map; throws InputError naming the file and the problem.
+SparseMap loadMap(const std::filesystem::path& path);
+// The serialized bytes (what saveMap writes) and their parser (`source` names the input).
+std::string serializeMap(const SparseMap& map);
+SparseMap parseMap(const std::string& bytes, const std::string& source);
+
+// Bytes of each part of a serialized map (what `semloc map info` prints).
+struct MapSectionBytes {
+  size_t header = 0;  // camera, extractor, classes, build settings, envelope
+  size_t frame_meta = 0, keypoints = 0, descriptors = 0, labels = 0, keypoint_landmarks = 0;
+  size_t landmarks = 0, vocabulary = 0, database = 0;
+  size_t total = 0;
+  nlohmann::json toJson() const;
+};
+MapSectionBytes mapSectionBytes(const SparseMap& map);
+
+// A vocabulary alone, so that one vocabulary serves many maps.
+void saveVocabulary(const std::filesystem::path& path, const VocabularyTree& vocabulary);
+VocabularyTree loadVocabulary(const std::filesystem::path& path);
+
+}  // namespace semloc
