@@ -14,6 +14,7 @@
 #include "semloc/map/map_points.h"
 #include "semloc/map/tracks.h"
 #include "semloc/util/error.h"
+#include "semloc/util/statistics.h"
 #include "semloc/util/stopwatch.h"
 
 namespace semloc {
@@ -117,8 +118,8 @@ void landmarksFromTracks(const MapBuildOptions& options, const TrackSet& tracks,
     linkLandmarks(map.frames, checked.landmarks);
     map.landmarks = std::move(checked.landmarks);
     st.rejected_reprojection += checked.rejected;
-    st.median_reprojection_px = upperMedian(checked.errors_px);
-    st.median_triangulation_angle_deg = upperMedian(checked.angles_deg);
+    st.median_reprojection_px = median(checked.errors_px);
+    st.median_triangulation_angle_deg = median(checked.angles_deg);
     st.landmarks_all = map.landmarks.size();
   });
 }

@@ -97,7 +97,7 @@ BundleResult bundleAdjustMap(KeyframeViews& views, TriangulatedPoints& pts,
       errs.push_back(views.focal * reprojectionError(views.T_cam_world[o.frame], x, pts.points[p]));
     }
   BundleResult r;
-  r.median_reprojection_px_before = upperMedian(errs);
+  r.median_reprojection_px_before = median(errs);
   r.report = bundleAdjust(views.T_cam_world, pts.points, bo, views.focal, options);
   if (options.refine_poses)
     for (size_t k = 0; k < frames.size(); ++k)

@@ -4,7 +4,6 @@
 // order: keyframes.h, map_features.h, image_pairs.h, tracks.h, map_points.h, landmark_labels.h).
 
 #include <Eigen/Core>
-#include <algorithm>
 #include <cstddef>
 #include <opencv2/core.hpp>
 #include <utility>
@@ -85,14 +84,5 @@ struct CheckedLandmarks {
   size_t rejected = 0;
   std::vector<double> errors_px, angles_deg;
 };
-
-// The element at n/2 of the sorted values (the upper of the two middle ones for an even count);
-// 0 when empty. The build statistics' medians (stored in the map file's build record).
-inline double upperMedian(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const size_t m = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m), v.end());
-  return v[m];
-}
 
 }  // namespace semloc
