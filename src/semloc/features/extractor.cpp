@@ -1,20 +1,69 @@
 #include "semloc/features/extractor.h"
 
 #include <algorithm>
+#include <string>
 
 #include "semloc/features/opencv_extractor.h"
+#include "semloc/features/surf/dynamic_threshold.h"
 #include "semloc/features/surf/surf_extractor.h"
 #include "semloc/util/error.h"
 
 namespace semloc {
+
+namespace {
+
+std::string rangeError(const std::string& text) {
+  return "dynamic threshold: expected off or MIN:MAX with 0 < MIN <= MAX, got '" + text + "'";
+}
+
+}  // namespace
 
 void ExtractorOptions::Check() const {
   const auto names = extractorNames();
   require(std::find(names.begin(), names.end(), name) != names.end(),
           "unknown feature extractor '" + name + "'");
   require(max_features >= 0, "max_features must be >= 0");
-  require(dynamic_min >= 0 && dynamic_max >= 0, "dynamic threshold bounds must be >= 0");
-  require(dynamic_min == 0 || dynamic_max >= dynamic_min, "dynamic threshold needs MIN <= MAX");
+  const std::string range = dynamicRangeText(dynamic_min, dynamic_max);
+  require(!dynamic() || (dynamic_min > 0 && dynamic_max >= dynamic_min), rangeError(range));
+  require(!dynamic() || name == "surf", "dynamic threshold " + range +
+                                            ": only the surf extractor has one, not '" + name +
+                                            "' (use off)");
+}
+
+ExtractorOptions ExtractorOptions::surfDynamic() {
+  const surf::DynamicThresholdOptions d;
+  ExtractorOptions o;
+  o.name = "surf";
+  o.dynamic_min = d.min_features;
+  o.dynamic_max = d.max_features;
+  return o;
+}
+
+std::string dynamicRangeText(int min, int max) {
+  if (min == 0 && max == 0) return "off";
+  return std::to_string(min) + ":" + std::to_string(max);
+}
+
+void parseDynamicRange(const std::string& text, int& min, int& max) {
+  if (text == "off") {
+    min = max = 0;
+    return;
+  }
+  const auto colon = text.find(':');
+  int a = 0, b = 0;
+  try {
+    require(colon != std::string::npos, "");
+    size_t na = 0, nb = 0;
+    const std::string sa = text.substr(0, colon), sb = text.substr(colon + 1);
+    a = std::stoi(sa, &na);
+    b = std::stoi(sb, &nb);
+    require(na == sa.size() && nb == sb.size(), "");
+  } catch (const std::exception&) {
+    throw OptionError(rangeError(text));
+  }
+  require(a > 0 && b >= a, rangeError(text));
+  min = a;
+  max = b;
 }
 
 nlohmann::json ExtractorOptions::toJson() const {

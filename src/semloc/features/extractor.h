@@ -26,13 +26,27 @@ struct ExtractorOptions {
   double threshold = -1;      // algorithm's own detector threshold; < 0 = its default
   bool upright = false;       // no orientation (where the algorithm supports it)
   bool extended = false;      // 128-D descriptor (surf)
-  int dynamic_min = 0;        // dynamic threshold: keep the count in [min, max] (0 = off)
+  // The dynamic detector threshold (surf only): keep the feature count in [dynamic_min,
+  // dynamic_max]. Both 0 = off (the fixed threshold); otherwise 0 < dynamic_min <= dynamic_max.
+  int dynamic_min = 0;
   int dynamic_max = 0;
 
+  // The paper's (Astrobee's) extractor: surf with the dynamic threshold at its default bounds
+  // (surf::DynamicThresholdOptions: 1000..5000 features). The default of the maps of
+  // `semloc map build` and `semloc demo`.
+  static ExtractorOptions surfDynamic();
+
+  bool dynamic() const { return dynamic_min != 0 || dynamic_max != 0; }
   void Check() const;  // throws OptionError
   nlohmann::json toJson() const;
   static ExtractorOptions fromJson(const nlohmann::json& j);
 };
+
+// The dynamic threshold's bounds as text: "off", or "MIN:MAX".
+std::string dynamicRangeText(int min, int max);
+// Parses "off" (both 0) or "MIN:MAX" (integers, 0 < MIN <= MAX); throws OptionError naming the
+// text. The one rule of ExtractorOptions::Check for the two bounds.
+void parseDynamicRange(const std::string& text, int& min, int& max);
 
 // A feature extractor. Implementations are stateless after construction unless documented, so
 // one instance serves many threads.

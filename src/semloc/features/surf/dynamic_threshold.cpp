@@ -8,8 +8,8 @@
 namespace semloc::surf {
 
 void DynamicThresholdOptions::Check() const {
-  require(min_features >= 0 && max_features >= min_features,
-          "dynamic threshold needs 0 <= MIN <= MAX");
+  require(min_features > 0 && max_features >= min_features,
+          "dynamic threshold needs 0 < MIN <= MAX");
   require(min_threshold > 0 && max_threshold >= min_threshold,
           "dynamic threshold bounds need 0 < min_threshold <= max_threshold");
   require(max_detections >= 1, "dynamic threshold needs max_detections >= 1");

@@ -6,7 +6,8 @@
 
 namespace semloc::surf {
 
-// Bounds and retries of the dynamic Hessian threshold (the Astrobee localizer's values).
+// Bounds and retries of the dynamic Hessian threshold (the Astrobee localizer's values). These
+// bounds are semloc's one default of the dynamic threshold (ExtractorOptions::surfDynamic()).
 struct DynamicThresholdOptions {
   int min_features = 1000;
   int max_features = 5000;

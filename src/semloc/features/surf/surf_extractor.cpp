@@ -10,7 +10,7 @@ surf::SurfOptions SurfExtractor::surfOptions(const ExtractorOptions& options) {
   s.upright = options.upright;
   s.extended = options.extended;
   s.max_keypoints = options.max_features;
-  if (options.dynamic_min > 0 || options.dynamic_max > 0) {
+  if (options.dynamic()) {
     s.mode = surf::ThresholdMode::kOnePass;
     s.dynamic.min_features = options.dynamic_min;
     s.dynamic.max_features = options.dynamic_max;
@@ -23,6 +23,7 @@ SurfExtractor::SurfExtractor(const ExtractorOptions& options)
 
 SurfExtractor::SurfExtractor(const ExtractorOptions& options, const surf::SurfOptions& surf_options)
     : options_(options) {
+  options_.Check();
   surf_ = surf::SurfFeature2D::create(surf_options);
 }
 

@@ -6,7 +6,7 @@
 namespace semloc {
 
 // semloc's SURF behind the FeatureExtractor interface ("surf"). From ExtractorOptions:
-// threshold (< 0 = 400), upright, extended, dynamic_min/max (> 0 = one-pass dynamic threshold
+// threshold (< 0 = 400), upright, extended, dynamic_min/max (set = one-pass dynamic threshold
 // with those bounds), max_features (> 0 = keep the N strongest).
 //
 // Stateless (and usable from many threads at once) in the fixed and one-pass modes. Built from
