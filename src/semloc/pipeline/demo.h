@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "semloc/localization/localizer.h"
 #include "semloc/map/map_builder.h"
 #include "semloc/synth/synth_options.h"
 
@@ -28,11 +29,13 @@ struct DemoOptions {
   bool quick = false;  // >= 60 map frames, td_yaw / iva_kibo_trans / iva_kibo_rot, 15 frames each
   uint64_t seed = 1;
   ChangeLevel changes = ChangeLevel::kHeavy;
-  std::string features = "surf";  // the maps' extractor (the paper's)
-  // The dynamic detector threshold (Astrobee's: keep the count in [min, max] over the masked
-  // area); 0 = the extractor's fixed default threshold.
-  int dynamic_min = 1000, dynamic_max = 5000;
-  std::vector<std::string> modes = {"baseline", "semantic", "semantic-fallback", "exclude-movable"};
+  // The maps' extractor and its dynamic detector threshold (keep the count in [min, max] over
+  // the masked area; both 0 = the extractor's fixed default threshold; surf only): the paper's,
+  // ExtractorOptions::surfDynamic().
+  std::string features = ExtractorOptions::surfDynamic().name;
+  int dynamic_min = ExtractorOptions::surfDynamic().dynamic_min;
+  int dynamic_max = ExtractorOptions::surfDynamic().dynamic_max;
+  std::vector<std::string> modes = localizationModeNames();  // every mode
   int threads = 0;           // 0 = all cores; the results do not depend on it
   bool reuse = false;        // keep OUT/dataset and OUT/maps when their settings match
   std::string command_line;  // shown in the report

@@ -55,7 +55,8 @@ std::vector<MatchFigureInput> demoMatchFigures(const std::vector<std::string>& m
                                                const std::vector<DemoRun>& records) {
   std::vector<MatchFigureInput> out;
   const DetectionSet survey_dets = loadDetections(survey / "detections.json", &full.classes);
-  for (const std::string mode : {"baseline", "semantic"}) {
+  for (const LocalizationMode which : {LocalizationMode::kBaseline, LocalizationMode::kSemantic}) {
+    const std::string mode = localizationModeName(which);
     if (std::find(modes.begin(), modes.end(), mode) == modes.end()) continue;
     struct Pick {
       const DemoRun* run = nullptr;
@@ -79,7 +80,7 @@ std::vector<MatchFigureInput> demoMatchFigures(const std::vector<std::string>& m
         if (wrong && (!worst.run || bad > worst.score)) worst = {&r, i, bad};
       }
     }
-    const SparseMap& map = mode == std::string("semantic") ? semantic : full;
+    const SparseMap& map = which == LocalizationMode::kSemantic ? semantic : full;
     LocalizerOptions lo = demoLocalizerOptions(seed, mode);
     lo.keep_matches = true;
     const Localizer localizer(map, lo);
@@ -123,11 +124,12 @@ std::vector<MatchFigureInput> demoMatchFigures(const std::vector<std::string>& m
 
 std::string semanticVersusBaseline(const LocalizationRuns& runs) {
   std::ostringstream out;
+  const std::string baseline = localizationModeName(LocalizationMode::kBaseline);
   for (const auto& mode : runs.modes) {
-    if (mode == "baseline") continue;
+    if (mode == baseline) continue;
     std::vector<std::string> wins, losses, ties;
     for (const auto& seq : runs.sequences) {
-      const RunEvaluation* b = runs.find(seq, "baseline");
+      const RunEvaluation* b = runs.find(seq, baseline);
       const RunEvaluation* m = runs.find(seq, mode);
       if (!b || !m) continue;
       const double sb = b->eval.success_rate, sm = m->eval.success_rate;

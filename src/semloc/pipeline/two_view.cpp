@@ -7,23 +7,22 @@
 
 namespace semloc {
 
+const std::vector<std::string>& twoViewModeNames() {
+  static const std::vector<std::string> names = {"baseline", "pre", "post"};
+  return names;
+}
+
 std::string twoViewModeName(TwoViewMode mode) {
-  switch (mode) {
-    case TwoViewMode::kBaseline:
-      return "baseline";
-    case TwoViewMode::kPre:
-      return "pre";
-    case TwoViewMode::kPost:
-      return "post";
-  }
-  return "?";
+  return twoViewModeNames().at(static_cast<size_t>(mode));
 }
 
 TwoViewMode twoViewModeFromName(const std::string& name) {
-  if (name == "baseline") return TwoViewMode::kBaseline;
-  if (name == "pre") return TwoViewMode::kPre;
-  if (name == "post") return TwoViewMode::kPost;
-  throw OptionError("unknown two-view mode '" + name + "' (expected baseline, pre or post)");
+  const auto& names = twoViewModeNames();
+  for (size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<TwoViewMode>(i);
+  std::string expected;
+  for (const auto& n : names) expected += (expected.empty() ? "" : ", ") + n;
+  throw OptionError("unknown two-view mode '" + name + "' (expected " + expected + ")");
 }
 
 void TwoViewOptions::Check() const {

@@ -23,6 +23,7 @@ namespace semloc {
 enum class TwoViewMode { kBaseline, kPre, kPost };
 std::string twoViewModeName(TwoViewMode mode);
 TwoViewMode twoViewModeFromName(const std::string& name);  // throws OptionError
+const std::vector<std::string>& twoViewModeNames();        // in TwoViewMode order
 
 struct TwoViewOptions {
   TwoViewMode mode = TwoViewMode::kBaseline;
