@@ -1,23 +1,15 @@
-// Option parsers shared by several subcommands.
+// Option helpers shared by several subcommands.
+#include <unistd.h>
+
+#include <cstdio>
+#include <map>
+#include <memory>
 #include <sstream>
 
 #include "commands.h"
-#include "semloc/util/error.h"
+#include "semloc/features/extractor.h"
 
 namespace semloc::cli {
-
-void parseDynamic(const std::string& text, ExtractorOptions* o) {
-  const auto colon = text.find(':');
-  require(colon != std::string::npos, "--dynamic expects MIN:MAX, got '" + text + "'");
-  try {
-    o->dynamic_min = std::stoi(text.substr(0, colon));
-    o->dynamic_max = std::stoi(text.substr(colon + 1));
-  } catch (const std::exception&) {
-    throw OptionError("--dynamic expects MIN:MAX with integers, got '" + text + "'");
-  }
-  require(o->dynamic_min > 0 && o->dynamic_max >= o->dynamic_min,
-          "--dynamic needs 0 < MIN <= MAX, got '" + text + "'");
-}
 
 std::vector<std::string> splitList(const std::string& s) {
   std::vector<std::string> out;
@@ -26,6 +18,70 @@ std::vector<std::string> splitList(const std::string& s) {
   while (std::getline(in, item, ','))
     if (!item.empty()) out.push_back(item);
   return out;
+}
+
+std::string joinList(const std::vector<std::string>& items, const std::string& sep) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : sep) + s;
+  return out;
+}
+
+std::function<void()> addExtractorOptions(CLI::App* cmd, std::string& name, int& dynamic_min,
+                                          int& dynamic_max) {
+  cmd->add_option("--features", name, "Feature extractor: " + joinList(extractorNames(), " | "))
+      ->capture_default_str();
+  const std::string shown = dynamicRangeText(dynamic_min, dynamic_max);
+  auto* dynamic =
+      cmd->add_option_function<std::string>(
+             "--dynamic",
+             [&dynamic_min, &dynamic_max](const std::string& text) {
+               parseDynamicRange(text, dynamic_min, dynamic_max);
+             },
+             "Dynamic detector threshold (surf only): keep the feature count in MIN:MAX "
+             "(0 < MIN <= MAX), or off" +
+                 std::string(shown == "off" ? "" : "; other extractors: off"))
+          ->type_name("MIN:MAX|off")
+          ->default_str(shown);
+  return [dynamic, &name, &dynamic_min, &dynamic_max] {
+    if (dynamic->count() == 0 && name != "surf") dynamic_min = dynamic_max = 0;
+  };
+}
+
+CLI::Option* addPathOption(CLI::App* cmd, const std::string& name,
+                           std::optional<std::filesystem::path>& path, const std::string& help) {
+  return cmd->add_option_function<std::string>(
+      name, [&path](const std::string& s) { path = s; }, help);
+}
+
+CLI::Option* addSeedOption(CLI::App* cmd, std::initializer_list<uint64_t*> seeds,
+                           const std::string& help) {
+  const std::vector<uint64_t*> all(seeds);
+  return cmd
+      ->add_option_function<uint64_t>(
+          "--seed",
+          [all](const uint64_t& seed) {
+            for (uint64_t* s : all) *s = seed;
+          },
+          help)
+      ->default_str(std::to_string(*all.front()));
+}
+
+std::function<void(size_t, size_t)> terminalProgress(const std::string& label) {
+  if (!isatty(fileno(stderr))) return {};
+  return [label](size_t done, size_t total) {
+    std::fprintf(stderr, "\r%s %zu/%zu", label.c_str(), done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  };
+}
+
+std::function<void(const std::string&, size_t, size_t)> stageProgress(const std::string& prefix) {
+  auto bars = std::make_shared<std::map<std::string, std::function<void(size_t, size_t)>>>();
+  return [bars, prefix](const std::string& stage, size_t done, size_t total) {
+    auto it = bars->find(stage);
+    if (it == bars->end()) it = bars->emplace(stage, terminalProgress(prefix + ": " + stage)).first;
+    if (it->second) it->second(done, total);
+  };
 }
 
 }  // namespace semloc::cli

@@ -1,7 +1,6 @@
 // `semloc demo`: the main job on the built-in synthetic ISS module.
 #include <iomanip>
 #include <iostream>
-#include <map>
 #include <memory>
 
 #include "commands.h"
@@ -12,57 +11,35 @@ namespace semloc::cli {
 
 namespace {
 
+// The command's settings are DemoOptions' own fields.
 struct DemoArgs {
-  std::string out = "semloc-demo", changes = "heavy", features = "surf", modes;
-  bool quick = false, reuse = false;
-  uint64_t seed = 1;
-  int threads = 0;
-  std::string dynamic = "1000:5000";
+  DemoOptions o;
+  std::function<void()> finish_extractor;
 };
 
 // The command as a user would type it (defaults left out), for the report's inputs block.
-std::string commandLine(const DemoArgs& a) {
-  const DemoArgs d;
+std::string commandLine(const DemoOptions& o) {
+  const DemoOptions d;
   std::string line = "semloc demo";
-  if (a.quick) line += " --quick";
-  if (a.out != d.out) line += " --out " + a.out;
-  if (a.seed != d.seed) line += " --seed " + std::to_string(a.seed);
-  if (a.changes != d.changes) line += " --changes " + a.changes;
-  if (a.features != d.features) line += " --features " + a.features;
-  if (a.dynamic != d.dynamic) line += " --dynamic " + a.dynamic;
-  if (!a.modes.empty()) line += " --modes " + a.modes;
-  if (a.threads != d.threads) line += " --threads " + std::to_string(a.threads);
-  if (a.reuse) line += " --reuse";
+  if (o.quick) line += " --quick";
+  if (o.out != d.out) line += " --out " + o.out.string();
+  if (o.seed != d.seed) line += " --seed " + std::to_string(o.seed);
+  if (o.changes != d.changes) line += " --changes " + changeLevelName(o.changes);
+  if (o.features != d.features) line += " --features " + o.features;
+  // --dynamic's default: the struct's for surf, off for the other extractors.
+  const std::string dynamic = dynamicRangeText(o.dynamic_min, o.dynamic_max);
+  if (dynamic !=
+      (o.features == d.features ? dynamicRangeText(d.dynamic_min, d.dynamic_max) : "off"))
+    line += " --dynamic " + dynamic;
+  if (o.modes != d.modes) line += " --modes " + joinList(o.modes, ",");
+  if (o.threads != d.threads) line += " --threads " + std::to_string(o.threads);
+  if (o.reuse) line += " --reuse";
   return line;
 }
 
-void runDemoCommand(const DemoArgs& a, const std::string& command_line) {
-  DemoOptions o;
-  o.out = a.out;
-  o.quick = a.quick;
-  o.seed = a.seed;
-  o.changes = changeLevelFromName(a.changes);
-  o.features = a.features;
-  o.threads = a.threads;
-  o.reuse = a.reuse;
-  if (a.dynamic == "0" || a.dynamic == "off") {
-    o.dynamic_min = o.dynamic_max = 0;
-  } else {
-    ExtractorOptions e;
-    parseDynamic(a.dynamic, &e);
-    o.dynamic_min = e.dynamic_min;
-    o.dynamic_max = e.dynamic_max;
-  }
-  o.command_line = command_line;
-  if (!a.modes.empty()) o.modes = splitList(a.modes);
-  o.Check();
-  auto bars = std::make_shared<std::map<std::string, std::function<void(size_t, size_t)>>>();
-  const DemoProgress progress = [bars](const std::string& stage, size_t done, size_t total) {
-    auto it = bars->find(stage);
-    if (it == bars->end()) it = bars->emplace(stage, terminalProgress("demo: " + stage)).first;
-    if (it->second) it->second(done, total);
-  };
-  const DemoResult r = runDemo(o, progress);
+void runDemoCommand(DemoOptions o) {
+  o.command_line = commandLine(o);
+  const DemoResult r = runDemo(o, stageProgress("demo"));
   std::cout << r.tables_markdown;
   std::cout << "\nstage                 seconds\n";
   for (const auto& s : r.stages)
@@ -82,24 +59,28 @@ void registerDemo(CLI::App& app) {
       "demo",
       "The main job: synthetic ISS module, full and semantic maps, every sequence in every "
       "mode, relative-pose experiment, tables and an HTML report");
-  cmd->add_flag("--quick", a->quick,
+  DemoOptions& o = a->o;
+  cmd->add_flag("--quick", o.quick,
                 "Small run: 60 map frames, td_yaw / iva_kibo_trans / iva_kibo_rot of 15 frames");
-  cmd->add_option("--out", a->out, "Output folder")->capture_default_str();
-  cmd->add_option("--seed", a->seed, "Dataset and RANSAC seed")->capture_default_str();
-  cmd->add_option("--changes", a->changes,
-                  "Scene change of the query sessions: none | light | heavy")
+  cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
+  cmd->add_option("--seed", o.seed, "Dataset and RANSAC seed")->capture_default_str();
+  cmd->add_option_function<std::string>(
+         "--changes", [&o](const std::string& c) { o.changes = changeLevelFromName(c); },
+         "Scene change of the query sessions: none | light | heavy")
       ->check(CLI::IsMember({"none", "light", "heavy"}))
-      ->capture_default_str();
-  cmd->add_option("--features", a->features, "Extractor of the maps (surf | sift | orb | akaze)")
-      ->capture_default_str();
-  cmd->add_option("--dynamic", a->dynamic,
-                  "Dynamic detector threshold MIN:MAX features over the masked area, or off")
-      ->capture_default_str();
-  cmd->add_option("--modes", a->modes, "Comma-separated localization modes (default: all four)");
-  cmd->add_option("--threads", a->threads, "Worker threads (0 = all cores)")->capture_default_str();
-  cmd->add_flag("--reuse", a->reuse,
+      ->default_str(changeLevelName(o.changes));
+  a->finish_extractor = addExtractorOptions(cmd, o.features, o.dynamic_min, o.dynamic_max);
+  cmd->add_option_function<std::string>(
+         "--modes", [&o](const std::string& m) { o.modes = splitList(m); },
+         "Comma-separated localization modes")
+      ->default_str(joinList(o.modes, ","));
+  cmd->add_option("--threads", o.threads, "Worker threads (0 = all cores)")->capture_default_str();
+  cmd->add_flag("--reuse", o.reuse,
                 "Keep OUT/dataset and OUT/maps when they were made with the same settings");
-  cmd->callback([a] { runDemoCommand(*a, commandLine(*a)); });
+  cmd->callback([a] {
+    a->finish_extractor();
+    runDemoCommand(a->o);
+  });
 }
 
 }  // namespace semloc::cli

@@ -17,6 +17,8 @@ namespace semloc::cli {
 
 namespace {
 
+// The command's inputs and outputs; the settings are TrajectoryEvalOptions' and
+// RelposeExperimentOptions' own fields.
 struct EvalArgs {
   // form 1
   std::string estimate, groundtruth;
@@ -24,29 +26,16 @@ struct EvalArgs {
   std::string runs;
   // form 3
   bool relpose = false;
-  std::string map, sequences;
-  int threads = 0, max_frames = 0;
-  bool static_only = false;
+  std::string map;
+  RelposeExperimentOptions relpose_options;
   // shared
   std::string dataset, out;
-  std::string align = "none";
-  double max_dt_s = 0.01;
-  double success_m = 0.3, success_deg = 5.0;
+  TrajectoryEvalOptions trajectory;
 };
 
-TrajectoryEvalOptions trajectoryOptions(const EvalArgs& a) {
-  TrajectoryEvalOptions o;
-  o.align = alignmentFromName(a.align);
-  o.max_time_diff_ns = static_cast<int64_t>(std::llround(a.max_dt_s * 1e9));
-  o.success_position_m = a.success_m;
-  o.success_rotation_deg = a.success_deg;
-  o.Check();
-  return o;
-}
-
 void runOne(const EvalArgs& a) {
-  const auto ev = evaluateTrajectory(readTrajectory(a.estimate), readTrajectory(a.groundtruth),
-                                     trajectoryOptions(a));
+  const auto ev =
+      evaluateTrajectory(readTrajectory(a.estimate), readTrajectory(a.groundtruth), a.trajectory);
   std::cout << ev.toText();
   if (!a.out.empty()) {
     const std::filesystem::path out = a.out;
@@ -58,7 +47,7 @@ void runOne(const EvalArgs& a) {
 }
 
 void runRuns(const EvalArgs& a) {
-  const LocalizationRuns runs = evaluateRuns(a.runs, a.dataset, trajectoryOptions(a));
+  const LocalizationRuns runs = evaluateRuns(a.runs, a.dataset, a.trajectory);
   std::cout << runs.toMarkdown();
   if (!a.out.empty()) {
     writeLocalizationTables(runs, a.out);
@@ -67,12 +56,7 @@ void runRuns(const EvalArgs& a) {
 }
 
 void runRelposeExperimentCmd(const EvalArgs& a) {
-  RelposeExperimentOptions o;
-  o.sequences = splitList(a.sequences);
-  o.threads = a.threads;
-  o.max_frames = a.max_frames;
-  o.two_view.static_only = a.static_only;
-  o.Check();
+  const RelposeExperimentOptions& o = a.relpose_options;
   const SparseMap map = loadMap(a.map);
   const RelposeExperiment ex = runRelposeExperiment(map, a.dataset, o, terminalProgress("relpose"));
   std::cout << ex.toMarkdown();
@@ -129,23 +113,33 @@ void registerEval(CLI::App& app) {
   cmd->add_option("--dataset", args->dataset,
                   "Dataset folder (<sequence>/groundtruth.txt, map_survey/)");
   cmd->add_option("--map", args->map, "Map file (--relpose)");
-  cmd->add_option("--sequences", args->sequences,
-                  "--relpose: comma-separated sequences (default: all but map_survey)");
-  cmd->add_option("--threads", args->threads, "--relpose: worker threads (0 = all cores)")
+  RelposeExperimentOptions& r = args->relpose_options;
+  cmd->add_option_function<std::string>(
+      "--sequences", [&r](const std::string& s) { r.sequences = splitList(s); },
+      "--relpose: comma-separated sequences (default: all but map_survey)");
+  cmd->add_option("--threads", r.threads, "--relpose: worker threads (0 = all cores)")
       ->capture_default_str();
-  cmd->add_option("--max-frames", args->max_frames,
+  cmd->add_option("--max-frames", r.max_frames,
                   "--relpose: frames per sequence, evenly spaced (0 = all)")
       ->capture_default_str();
-  cmd->add_flag("--static-only", args->static_only,
+  cmd->add_flag("--static-only", r.two_view.static_only,
                 "--relpose: pre/post on static classes only (default: all classes)");
-  cmd->add_option("--align", args->align, "none | se3 | sim3 (Umeyama)")
+  TrajectoryEvalOptions& t = args->trajectory;
+  cmd->add_option_function<std::string>(
+         "--align", [&t](const std::string& s) { t.align = alignmentFromName(s); },
+         "none | se3 | sim3 (Umeyama)")
       ->check(CLI::IsMember({"none", "se3", "sim3"}))
+      ->default_str(alignmentName(t.align));
+  cmd->add_option_function<double>(
+         "--max-dt",
+         [&t](const double& s) {
+           t.max_time_diff_ns = static_cast<int64_t>(std::llround(s * 1e9));
+         },
+         "Association tolerance in seconds")
+      ->default_str(CLI::detail::to_string(static_cast<double>(t.max_time_diff_ns) / 1e9));
+  cmd->add_option("--success-m", t.success_position_m, "Success bound on position (m)")
       ->capture_default_str();
-  cmd->add_option("--max-dt", args->max_dt_s, "Association tolerance in seconds")
-      ->capture_default_str();
-  cmd->add_option("--success-m", args->success_m, "Success bound on position (m)")
-      ->capture_default_str();
-  cmd->add_option("--success-deg", args->success_deg, "Success bound on rotation (deg)")
+  cmd->add_option("--success-deg", t.success_rotation_deg, "Success bound on rotation (deg)")
       ->capture_default_str();
   cmd->add_option("--out", args->out,
                   "Output folder (eval.json + frames.csv; localization.*; relpose.*)");

@@ -16,27 +16,23 @@ namespace semloc::cli {
 
 namespace {
 
+// The command's inputs and outputs; the extractor's settings are ExtractorOptions' own fields,
+// with surf (the paper's detector) instead of the struct's sift, at its fixed threshold unless
+// --dynamic is given.
 struct FeaturesArgs {
-  std::string image, features = "surf", dynamic, dynamic_method = "onepass", mask, out;
-  double threshold = -1;
-  bool upright = false, extended = false;
+  std::string image, dynamic_method = "onepass", mask, out;
   int repeat = 1;
-  int threads = 1;
+  int threads = 1;  // surf::SurfOptions::threads
+  ExtractorOptions o{.name = "surf"};
+  std::function<void()> finish_extractor;
 };
 
 void runFeatures(const FeaturesArgs& a) {
   require(a.repeat >= 1, "--repeat must be >= 1");
-  require(a.threads >= 1, "--threads must be >= 1");
-  require(a.threads == 1 || a.features == "surf", "--threads needs --features surf");
-  ExtractorOptions o;
-  o.name = a.features;
-  o.threshold = a.threshold;
-  o.upright = a.upright;
-  o.extended = a.extended;
-  if (!a.dynamic.empty()) parseDynamic(a.dynamic, &o);
-  o.Check();
+  require(a.threads == 1 || a.o.name == "surf", "--threads needs --features surf");
+  const ExtractorOptions& o = a.o;
   const bool sequential = a.dynamic_method == "sequential";
-  require(!sequential || (o.name == "surf" && !a.dynamic.empty()),
+  require(!sequential || o.dynamic(),
           "--dynamic-method sequential needs --features surf and --dynamic MIN:MAX");
   const cv::Mat gray = loadGray(a.image);
   cv::Mat mask;
@@ -81,19 +77,18 @@ void registerFeatures(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "features", "Detect and describe the features of one image; print count and time");
   cmd->add_option("IMAGE", args->image, "Image (read as 8-bit grayscale)")->required();
-  cmd->add_option("--features", args->features, "Feature extractor: surf | sift | orb | akaze")
+  ExtractorOptions& o = args->o;
+  args->finish_extractor = addExtractorOptions(cmd, o.name, o.dynamic_min, o.dynamic_max);
+  cmd->add_option("--threshold", o.threshold,
+                  "Detector threshold (surf: Hessian, default 400); < 0 = the default")
       ->capture_default_str();
-  cmd->add_option("--threshold", args->threshold,
-                  "Detector threshold (surf: Hessian, default 400); < 0 = the default");
-  cmd->add_option("--dynamic", args->dynamic,
-                  "Dynamic threshold keeping the count in MIN:MAX (surf), e.g. 1000:5000");
   cmd->add_option("--dynamic-method", args->dynamic_method,
                   "surf dynamic threshold: onepass (stateless) | sequential (Astrobee's)")
       ->check(CLI::IsMember({"onepass", "sequential"}))
       ->capture_default_str();
   cmd->add_option("--mask", args->mask, "Mask image (non-zero = detect there)");
-  cmd->add_flag("--upright", args->upright, "No orientation");
-  cmd->add_flag("--extended", args->extended, "128-D descriptors (surf)");
+  cmd->add_flag("--upright", o.upright, "No orientation");
+  cmd->add_flag("--extended", o.extended, "128-D descriptors (surf)");
   cmd->add_option("--threads", args->threads,
                   "surf: TBB worker threads (the same features for any count)")
       ->capture_default_str();
@@ -102,7 +97,10 @@ void registerFeatures(CLI::App& app) {
   cmd->add_option(
       "--out", args->out,
       "CSV of keypoints and descriptors (x,y,size,angle,response,octave,laplacian,d..)");
-  cmd->callback([args] { runFeatures(*args); });
+  cmd->callback([args] {
+    args->finish_extractor();
+    runFeatures(*args);
+  });
 }
 
 }  // namespace semloc::cli

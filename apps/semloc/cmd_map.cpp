@@ -3,7 +3,9 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
+#include <tuple>
 
 #include "commands.h"
 #include "semloc/map/map_builder.h"
@@ -15,19 +17,14 @@ namespace semloc::cli {
 
 namespace {
 
+// The command's inputs and outputs; the builder's settings are MapBuildOptions' own fields, with
+// the paper's extractor (surf, dynamic threshold) instead of the struct's sift.
 struct BuildArgs {
-  std::string sequence, out, keep = "all", features = "sift", detections, images, poses, camera;
-  std::string pose_noise, vocabulary, log, dynamic;
-  double threshold = -1;
-  int max_features = 0;
-  uint64_t seed = 0;
-  double ratio = 0.8;
-  double epipolar_px = 2.0, max_reproj_px = 3.0, min_angle_deg = 1.5;
-  double kf_baseline = 0, kf_rotation = 0;
-  int temporal = 3, retrieval = 5, branching = 10, depth = 4;
-  int threads = 0;
-  bool full_ba = false;
-  std::string loss = "huber";
+  SequenceSource src;
+  std::string out, vocabulary, log;
+  MapBuildOptions o;
+
+  BuildArgs() { o.extractor = ExtractorOptions::surfDynamic(); }
 };
 
 std::pair<double, double> parseNoise(const std::string& s) {
@@ -44,54 +41,16 @@ std::pair<double, double> parseNoise(const std::string& s) {
   }
 }
 
-BuildProgress stageProgress() {
-  auto bars = std::make_shared<std::map<std::string, std::function<void(size_t, size_t)>>>();
-  return [bars](const std::string& stage, size_t done, size_t total) {
-    auto it = bars->find(stage);
-    if (it == bars->end()) it = bars->emplace(stage, terminalProgress("map build: " + stage)).first;
-    if (it->second) it->second(done, total);
-  };
-}
-
 void runBuild(const BuildArgs& a) {
-  SequenceSource src;
-  src.dir = a.sequence;
-  if (!a.images.empty()) src.images = a.images;
-  if (!a.poses.empty()) src.poses = a.poses;
-  if (!a.camera.empty()) src.camera = a.camera;
-  if (!a.detections.empty()) src.detections = a.detections;
-  MapBuildOptions o;
-  o.extractor.name = a.features;
-  o.extractor.max_features = a.max_features;
-  o.extractor.threshold = a.threshold;
-  if (!a.dynamic.empty()) parseDynamic(a.dynamic, &o.extractor);
-  o.matcher.ratio = a.ratio;
-  o.matcher.seed = a.seed;
-  o.keep = a.keep;
-  o.seed = a.seed;
-  o.vocabulary.seed = a.seed;
-  o.vocabulary.branching = a.branching;
-  o.vocabulary.depth = a.depth;
-  o.epipolar_threshold_px = a.epipolar_px;
-  o.max_reprojection_error_px = a.max_reproj_px;
-  o.min_triangulation_angle_deg = a.min_angle_deg;
-  o.keyframe_min_baseline_m = a.kf_baseline;
-  o.keyframe_min_rotation_deg = a.kf_rotation;
-  o.temporal_neighbours = a.temporal;
-  o.retrieval_candidates = a.retrieval;
-  o.threads = a.threads;
-  o.bundle.refine_poses = a.full_ba;
-  o.bundle.loss = a.loss;
-  if (a.full_ba && a.loss == "none") o.bundle.loss = "huber";
-  if (!a.pose_noise.empty()) std::tie(o.pose_noise_cm, o.pose_noise_deg) = parseNoise(a.pose_noise);
-  o.Check();
+  const MapBuildOptions& o = a.o;
+  const SequenceSource& src = a.src;
   const MapSequence seq = loadMapSequence(src);
   std::optional<VocabularyTree> vocab;
   if (!a.vocabulary.empty()) vocab = loadVocabulary(a.vocabulary);
-  const MapBuildResult r = buildMap(seq, o, vocab ? &*vocab : nullptr, stageProgress());
+  const MapBuildResult r = buildMap(seq, o, vocab ? &*vocab : nullptr, stageProgress("map build"));
   saveMap(a.out, r.map);
   std::ostringstream log;
-  log << "semloc map build " << a.sequence << " -> " << a.out << "\n"
+  log << "semloc map build " << a.src.dir.string() << " -> " << a.out << "\n"
       << "camera " << (seq.camera_source.empty() ? "(given)" : seq.camera_source) << ", detections "
       << (seq.detections_source.empty() ? "(none)" : seq.detections_source) << "\n"
       << r.stats.toText();
@@ -110,71 +69,90 @@ void registerMap(CLI::App& app) {
   map_cmd->require_subcommand(1);
 
   auto b = std::make_shared<BuildArgs>();
+  MapBuildOptions& o = b->o;
   auto* build =
       map_cmd->add_subcommand("build", "Build a sparse map from a sequence with known poses");
   build
       ->add_option(
-          "SEQUENCE_DIR", b->sequence,
+          "SEQUENCE_DIR", b->src.dir,
           "Sequence folder (gray.txt, groundtruth.txt, undistorted_calib.txt, detections.json)")
       ->required();
   build->add_option("-o,--out", b->out, "Map file to write")->required();
   build
       ->add_option(
-          "--keep", b->keep,
+          "--keep", o.keep,
           "all | static (features detected only inside static-class boxes; static landmarks)")
       ->check(CLI::IsMember({"all", "static"}))
       ->capture_default_str();
-  build->add_option("--features", b->features, "Feature extractor (sift | orb | akaze | surf)")
-      ->capture_default_str();
+  const auto finish_extractor = addExtractorOptions(
+      build, o.extractor.name, o.extractor.dynamic_min, o.extractor.dynamic_max);
   build
-      ->add_option("--max-features", b->max_features,
+      ->add_option("--max-features", o.extractor.max_features,
                    "Keep the N best keypoints (0 = extractor default)")
       ->capture_default_str();
-  build->add_option("--threshold", b->threshold, "Detector threshold (< 0 = extractor default)")
+  build
+      ->add_option("--threshold", o.extractor.threshold,
+                   "Detector threshold (< 0 = extractor default)")
       ->capture_default_str();
-  build->add_option("--dynamic", b->dynamic,
-                    "MIN:MAX dynamic threshold (surf): keep the count in [MIN, MAX]");
-  build->add_option("--detections", b->detections,
-                    "Detections JSON (default SEQUENCE_DIR/detections.json)");
-  build->add_option("--images", b->images,
-                    "Image folder or list (instead of SEQUENCE_DIR/gray.txt)");
-  build->add_option("--poses", b->poses, "Pose file (default SEQUENCE_DIR/groundtruth.txt)");
-  build->add_option("--camera", b->camera,
-                    "Camera file (default: calibration found beside the images)");
-  build->add_option("--pose-noise", b->pose_noise,
-                    "CM,DEG: perturb the survey poses (per axis, seeded)");
-  build->add_option("--seed", b->seed, "Seed of every random choice")->capture_default_str();
+  addPathOption(build, "--detections", b->src.detections,
+                "Detections JSON (default SEQUENCE_DIR/detections.json)");
+  addPathOption(build, "--images", b->src.images,
+                "Image folder or list (instead of SEQUENCE_DIR/gray.txt)");
+  addPathOption(build, "--poses", b->src.poses, "Pose file (default SEQUENCE_DIR/groundtruth.txt)");
+  addPathOption(build, "--camera", b->src.camera,
+                "Camera file (default: calibration found beside the images)");
+  build->add_option_function<std::string>(
+      "--pose-noise",
+      [&o](const std::string& s) { std::tie(o.pose_noise_cm, o.pose_noise_deg) = parseNoise(s); },
+      "CM,DEG: perturb the survey poses (per axis, seeded)");
+  addSeedOption(build, {&o.seed, &o.matcher.seed, &o.vocabulary.seed},
+                "Seed of every random choice");
   build->add_option("--vocabulary", b->vocabulary,
                     "Vocabulary file to use instead of training one");
-  build->add_option("--branching", b->branching, "Vocabulary branching")->capture_default_str();
-  build->add_option("--depth", b->depth, "Vocabulary depth")->capture_default_str();
-  build->add_option("--ratio", b->ratio, "Ratio-test threshold")->capture_default_str();
-  build->add_option("--epipolar-px", b->epipolar_px, "Epipolar verification threshold (pixels)")
+  build->add_option("--branching", o.vocabulary.branching, "Vocabulary branching")
       ->capture_default_str();
-  build->add_option("--max-reproj-px", b->max_reproj_px, "Reprojection error threshold (pixels)")
-      ->capture_default_str();
-  build->add_option("--min-angle-deg", b->min_angle_deg, "Minimum triangulation angle (degrees)")
+  build->add_option("--depth", o.vocabulary.depth, "Vocabulary depth")->capture_default_str();
+  build->add_option("--ratio", o.matcher.ratio, "Ratio-test threshold")->capture_default_str();
+  build
+      ->add_option("--epipolar-px", o.epipolar_threshold_px,
+                   "Epipolar verification threshold (pixels)")
       ->capture_default_str();
   build
-      ->add_option("--keyframe-baseline", b->kf_baseline,
+      ->add_option("--max-reproj-px", o.max_reprojection_error_px,
+                   "Reprojection error threshold (pixels)")
+      ->capture_default_str();
+  build
+      ->add_option("--min-angle-deg", o.min_triangulation_angle_deg,
+                   "Minimum triangulation angle (degrees)")
+      ->capture_default_str();
+  build
+      ->add_option("--keyframe-baseline", o.keyframe_min_baseline_m,
                    "Keyframe minimum baseline (m; 0 = every image)")
       ->capture_default_str();
-  build->add_option("--keyframe-rotation", b->kf_rotation, "Keyframe minimum rotation (deg)")
+  build
+      ->add_option("--keyframe-rotation", o.keyframe_min_rotation_deg,
+                   "Keyframe minimum rotation (deg)")
       ->capture_default_str();
-  build->add_option("--temporal", b->temporal, "Temporal neighbours matched on each side")
+  build->add_option("--temporal", o.temporal_neighbours, "Temporal neighbours matched on each side")
       ->capture_default_str();
-  build->add_option("--retrieval", b->retrieval, "Retrieval candidates matched per frame")
+  build->add_option("--retrieval", o.retrieval_candidates, "Retrieval candidates matched per frame")
       ->capture_default_str();
   build
-      ->add_option("--threads", b->threads,
+      ->add_option("--threads", o.threads,
                    "Worker threads for features and matching (0 = all cores; same map for any)")
       ->capture_default_str();
-  build->add_flag("--full-ba", b->full_ba, "Full bundle adjustment (poses too, robust loss)");
-  build->add_option("--loss", b->loss, "Bundle adjustment loss: none | huber | cauchy")
+  build->add_flag("--full-ba", o.bundle.refine_poses,
+                  "Full bundle adjustment (poses too, robust loss)");
+  build->add_option("--loss", o.bundle.loss, "Bundle adjustment loss: none | huber | cauchy")
       ->check(CLI::IsMember({"none", "huber", "cauchy"}))
       ->capture_default_str();
   build->add_option("--log", b->log, "Build log JSON (default MAP.log.json)");
-  build->callback([b] { runBuild(*b); });
+  build->callback([b, finish_extractor] {
+    finish_extractor();
+    // --full-ba is robust: with --loss none it takes huber.
+    if (b->o.bundle.refine_poses && b->o.bundle.loss == "none") b->o.bundle.loss = "huber";
+    runBuild(*b);
+  });
 
   auto info_path = std::make_shared<std::string>();
   auto info_json = std::make_shared<bool>(false);
@@ -213,8 +191,7 @@ void registerMap(CLI::App& app) {
 
   struct VocabArgs {
     std::string map, out;
-    int branching = 10, depth = 4;
-    uint64_t seed = 0;
+    VocabularyOptions o;
   };
   auto v = std::make_shared<VocabArgs>();
   auto* vocab = app.add_subcommand("vocab", "Vocabulary trees");
@@ -222,19 +199,15 @@ void registerMap(CLI::App& app) {
   auto* train = vocab->add_subcommand("train", "Train a vocabulary on a map's descriptors");
   train->add_option("MAP", v->map, "Map file")->required();
   train->add_option("-o,--out", v->out, "Vocabulary file to write")->required();
-  train->add_option("--branching", v->branching, "Branching")->capture_default_str();
-  train->add_option("--depth", v->depth, "Depth")->capture_default_str();
-  train->add_option("--seed", v->seed, "Seed")->capture_default_str();
+  train->add_option("--branching", v->o.branching, "Branching")->capture_default_str();
+  train->add_option("--depth", v->o.depth, "Depth")->capture_default_str();
+  train->add_option("--seed", v->o.seed, "Seed")->capture_default_str();
   train->callback([v] {
     const SparseMap m = loadMap(v->map);
     std::vector<cv::Mat> d;
     for (const auto& f : m.frames) d.push_back(f.descriptors);
-    VocabularyOptions o;
-    o.branching = v->branching;
-    o.depth = v->depth;
-    o.seed = v->seed;
     const VocabularyTree t = VocabularyTree::train(
-        d, m.binaryDescriptors() ? DescriptorType::kBinary : DescriptorType::kFloat, o);
+        d, m.binaryDescriptors() ? DescriptorType::kBinary : DescriptorType::kFloat, v->o);
     saveVocabulary(v->out, t);
     std::cout << "vocabulary of " << t.numWords() << " words from " << t.trainingDescriptors()
               << " descriptors; wrote " << v->out << "\n";

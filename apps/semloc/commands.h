@@ -1,16 +1,23 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
+#include <filesystem>
 #include <functional>
+#include <initializer_list>
+#include <optional>
 #include <string>
 #include <vector>
-
-#include "semloc/features/extractor.h"
 
 namespace semloc::cli {
 
 // Each subcommand file registers its subcommand; the callback it installs does the work and
 // throws semloc::InputError / OptionError on bad input (main maps them to exit code 2).
+//
+// Options are bound to the fields of the library's options structs (a struct held by the
+// subcommand, default-constructed or taken from a library preset): each default is the struct's
+// own, shown by --help (capture_default_str or default_str of the field), and the library checks
+// the struct (its Check(), at its entry point).
 void registerVersion(CLI::App& app);
 void registerRelpose(CLI::App& app);
 void registerEval(CLI::App& app);
@@ -20,13 +27,32 @@ void registerFeatures(CLI::App& app);
 void registerLocalize(CLI::App& app);
 void registerDemo(CLI::App& app);
 
-// Parses --dynamic MIN:MAX into the extractor options (0 < MIN <= MAX); throws OptionError.
-void parseDynamic(const std::string& text, ExtractorOptions* o);
 // Splits a comma-separated list, dropping empty items.
 std::vector<std::string> splitList(const std::string& s);
+// Joins with ", ".
+std::string joinList(const std::vector<std::string>& items, const std::string& sep = ", ");
+
+// Binds --features and --dynamic to an extractor's name and dynamic threshold bounds (the
+// defaults shown are their current values). --dynamic is `off` or MIN:MAX
+// (parseDynamicRange). Given with an extractor other than surf it is an error (the library's
+// ExtractorOptions::Check); not given, its default holds for surf only, and the other extractors
+// run without one. Call the returned function in the subcommand's callback before using them.
+std::function<void()> addExtractorOptions(CLI::App* cmd, std::string& name, int& dynamic_min,
+                                          int& dynamic_max);
+
+// Binds an optional path option (unset unless given).
+CLI::Option* addPathOption(CLI::App* cmd, const std::string& name,
+                           std::optional<std::filesystem::path>& path, const std::string& help);
+
+// Binds --seed to every seed field given (one value for all of them; default: the first's).
+CLI::Option* addSeedOption(CLI::App* cmd, std::initializer_list<uint64_t*> seeds,
+                           const std::string& help);
 
 // A progress reporter that draws "label done/total" on a terminal (stderr) and is silent
 // when stderr is not a terminal.
 std::function<void(size_t, size_t)> terminalProgress(const std::string& label);
+// The same per stage, progress(stage, done, total): one bar "prefix: stage done/total" per
+// stage (BuildProgress, DemoProgress).
+std::function<void(const std::string&, size_t, size_t)> stageProgress(const std::string& prefix);
 
 }  // namespace semloc::cli

@@ -1,25 +1,10 @@
 // semloc command-line tool: parses options and calls the library.
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
-#include <cstdio>
 #include <iostream>
 
 #include "commands.h"
 #include "semloc/util/error.h"
-
-namespace semloc::cli {
-
-std::function<void(size_t, size_t)> terminalProgress(const std::string& label) {
-  if (!isatty(fileno(stderr))) return {};
-  return [label](size_t done, size_t total) {
-    std::fprintf(stderr, "\r%s %zu/%zu", label.c_str(), done, total);
-    if (done == total) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  };
-}
-
-}  // namespace semloc::cli
 
 int main(int argc, char** argv) {
   CLI::App app{"semloc: semantic masking for robust visual localization in changing scenes"};
