@@ -6,10 +6,10 @@
 #include <memory>
 
 #include "commands.h"
-#include "semloc/evaluation/run_tables.h"
 #include "semloc/evaluation/trajectory_metrics.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/pipeline/relpose_experiment.h"
+#include "semloc/pipeline/run_tables.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
 

@@ -4,6 +4,7 @@
 
 #include "semloc/estimators/relative_pose.h"
 #include "semloc/evaluation/two_view_metrics.h"
+#include "semloc/geometry/epipolar.h"
 #include "semloc/geometry/pose.h"
 
 namespace semloc {

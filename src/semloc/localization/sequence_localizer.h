@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "semloc/evaluation/trajectory_metrics.h"
 #include "semloc/io/dataset.h"
+#include "semloc/io/trajectory.h"
 #include "semloc/localization/localizer.h"
 
 namespace semloc {

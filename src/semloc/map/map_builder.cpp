@@ -13,7 +13,7 @@
 #include <set>
 #include <sstream>
 
-#include "semloc/evaluation/two_view_metrics.h"
+#include "semloc/geometry/epipolar.h"
 #include "semloc/io/calibration.h"
 #include "semloc/io/image.h"
 #include "semloc/io/trajectory.h"

@@ -7,12 +7,12 @@
 #include <optional>
 #include <sstream>
 
-#include "semloc/evaluation/run_tables.h"
 #include "semloc/io/dataset.h"
 #include "semloc/localization/sequence_localizer.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/pipeline/demo_report.h"
 #include "semloc/pipeline/relpose_experiment.h"
+#include "semloc/pipeline/run_tables.h"
 #include "semloc/synth/generator.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"

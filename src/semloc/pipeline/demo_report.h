@@ -5,12 +5,12 @@
 #include <string>
 #include <vector>
 
-#include "semloc/evaluation/run_tables.h"
 #include "semloc/io/dataset.h"
 #include "semloc/localization/sequence_localizer.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/pipeline/demo.h"
 #include "semloc/pipeline/relpose_experiment.h"
+#include "semloc/pipeline/run_tables.h"
 #include "semloc/report/figures.h"
 
 namespace semloc {

@@ -13,9 +13,9 @@
 #include <sstream>
 
 #include "semloc/evaluation/error_stats.h"
-#include "semloc/evaluation/run_tables.h"
 #include "semloc/io/dataset.h"
 #include "semloc/io/image.h"
+#include "semloc/pipeline/run_tables.h"
 #include "semloc/synth/synth_options.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"

@@ -1,4 +1,4 @@
-#include "semloc/evaluation/run_tables.h"
+#include "semloc/pipeline/run_tables.h"
 
 #include <algorithm>
 #include <cmath>

@@ -6,7 +6,7 @@
 #include <iomanip>
 #include <nlohmann/json.hpp>
 
-#include "semloc/evaluation/run_tables.h"
+#include "semloc/pipeline/run_tables.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
 #include "support/test_paths.h"
