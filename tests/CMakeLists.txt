@@ -10,3 +10,5 @@ target_compile_definitions(semloc_tests PRIVATE
   SEMLOC_CLI="$<TARGET_FILE:semloc_cli>")
 add_dependencies(semloc_tests semloc_cli)
 gtest_discover_tests(semloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+include(layers.cmake)

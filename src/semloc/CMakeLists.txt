@@ -1,15 +1,95 @@
-# The library: one folder per pipeline stage. Sources are listed by folder so that a new
-# file pair in a stage needs no edit here.
+# The library: one folder per pipeline stage, one static library per folder (semloc_<folder>),
+# each linking only the folders below it (docs/ARCHITECTURE.md, "Layers"). `semloc` is the
+# umbrella that apps, tests and benchmarks link.
+#
+# The build enforces the layers: a folder's headers are reachable only through its target's own
+# include root, ${SEMLOC_INCLUDE_ROOT}/semloc_<folder>/semloc/<folder> (a symbolic link to the
+# source folder), so a source sees the headers of its own folder and of the folders its target
+# links (transitively), and an include of any other folder fails with "file not found"
+# (tests/layers.cmake checks this). Sources are globbed by folder, so a new file pair in a folder
+# needs no edit here; a new folder needs a semloc_layer() line.
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/semloc/version.h @ONLY)
 
-file(GLOB_RECURSE SEMLOC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(semloc STATIC ${SEMLOC_SOURCES})
+set(SEMLOC_INCLUDE_ROOT ${CMAKE_BINARY_DIR}/include)
+add_library(semloc INTERFACE)
+set(SEMLOC_LAYERS "")
+
+# semloc_layer(<folder> [DEPS <folder>...] [PRIVATE_DEPS <folder>...]): the static library
+# semloc_<folder> from <folder>/**.cpp. DEPS: folders its headers or sources include (PUBLIC);
+# PRIVATE_DEPS: folders only its sources include.
+function(semloc_layer folder)
+  cmake_parse_arguments(arg "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  set(target semloc_${folder})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  add_library(${target} STATIC ${sources})
+  set(root ${SEMLOC_INCLUDE_ROOT}/${target})
+  file(MAKE_DIRECTORY ${root}/semloc)
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${folder} ${root}/semloc/${folder} SYMBOLIC)
+  target_include_directories(${target} PUBLIC ${root})
+  target_include_directories(${target} SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+  list(TRANSFORM arg_DEPS PREPEND semloc_)
+  list(TRANSFORM arg_PRIVATE_DEPS PREPEND semloc_)
+  target_link_libraries(${target}
+    PUBLIC ${arg_DEPS} ${OpenCV_LIBS} Eigen3::Eigen nlohmann_json::nlohmann_json
+    PRIVATE ${arg_PRIVATE_DEPS} semloc_warnings)
+  target_link_libraries(semloc INTERFACE ${target})
+  set(SEMLOC_LAYERS ${SEMLOC_LAYERS} ${folder} PARENT_SCOPE)
+endfunction()
+
+# Bottom to top.
+semloc_layer(util)
+semloc_layer(geometry)
+semloc_layer(camera DEPS util)
+semloc_layer(semantic DEPS util)
+semloc_layer(features DEPS util)
+semloc_layer(retrieval DEPS util)
+semloc_layer(estimators DEPS camera geometry util)
+semloc_layer(matching DEPS features semantic util)
+semloc_layer(io DEPS camera features geometry semantic util)
+semloc_layer(map DEPS camera estimators features geometry io matching retrieval semantic util)
+semloc_layer(synth DEPS camera features geometry io semantic util)
+semloc_layer(report DEPS io semantic util)
+semloc_layer(evaluation DEPS camera estimators geometry io map util)
+# evaluation: only sequence_localizer.cpp's ErrorStats (medians); drop when that goes.
+semloc_layer(localization
+  DEPS camera estimators features geometry io map matching retrieval semantic util
+  PRIVATE_DEPS evaluation)
+semloc_layer(pipeline
+  DEPS camera estimators evaluation features geometry io localization map matching report
+       retrieval semantic synth util)
+
+# Every folder is a layer: a new folder without a semloc_layer() line would be left out of the
+# build.
+file(GLOB folders LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+     ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(folder ${folders})
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${folder} AND NOT folder IN_LIST SEMLOC_LAYERS)
+    message(FATAL_ERROR "src/semloc/${folder}/ has no semloc_layer() in ${CMAKE_CURRENT_LIST_FILE}")
+  endif()
+endforeach()
+
+# semloc/version.h, for every layer.
+target_include_directories(semloc_util PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
 # SURF's orientation computes its sample angles in a branch-free loop; without trapping math the
 # compiler may vectorise its selects (no result changes: semloc never reads the FP exception flags).
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/features/surf/descriptor.cpp
                               PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 endif()
+
+# TBB (required by the relocalizer) also serves SURF's optional multi-threading (off at run time
+# unless SurfOptions::threads > 1).
+target_compile_definitions(semloc_features PUBLIC SEMLOC_HAVE_TBB=1)
+foreach(folder features map localization pipeline)
+  target_link_libraries(semloc_${folder} PRIVATE TBB::tbb)
+endforeach()
+target_link_libraries(semloc_camera PRIVATE yaml-cpp)
+target_link_libraries(semloc_estimators PRIVATE Ceres::ceres)
+
+# Real ISS images for the synthetic benchmark's wall textures (procedural when absent).
+target_compile_definitions(semloc_synth PRIVATE
+  SEMLOC_DEFAULT_TEXTURE_DIR="${SEMLOC_SHARED_DIR}/data/iss-real")
 
 # Map file schema: generated code built as its own object library, without semloc's warnings.
 set(SEMLOC_PROTO_DIR ${CMAKE_CURRENT_BINARY_DIR}/proto)
@@ -21,22 +101,10 @@ add_custom_command(
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/map/map.proto protobuf::protoc
   COMMENT "protoc semloc/map/map.proto")
 add_library(semloc_proto OBJECT ${SEMLOC_PROTO_DIR}/semloc/map/map.pb.cc)
-target_include_directories(semloc_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/proto)
+target_include_directories(semloc_proto SYSTEM PUBLIC ${SEMLOC_PROTO_DIR})
 target_link_libraries(semloc_proto PUBLIC protobuf::libprotobuf)
 set_target_properties(semloc_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_sources(semloc PRIVATE $<TARGET_OBJECTS:semloc_proto>)
-add_dependencies(semloc semloc_proto)
-target_include_directories(semloc SYSTEM PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/proto)
-target_include_directories(semloc PUBLIC ${CMAKE_SOURCE_DIR}/src
-                                         ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(semloc
-  PUBLIC ${OpenCV_LIBS} Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE semloc_warnings yaml-cpp protobuf::libprotobuf Ceres::ceres TBB::tbb)
-target_include_directories(semloc SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-# Real ISS images for the synthetic benchmark's wall textures (procedural when absent).
-target_compile_definitions(semloc PRIVATE
-  SEMLOC_DEFAULT_TEXTURE_DIR="${SEMLOC_SHARED_DIR}/data/iss-real")
-
-# TBB (required by the relocalizer) also serves SURF's optional multi-threading (off at run time
-# unless SurfOptions::threads > 1).
-target_compile_definitions(semloc PUBLIC SEMLOC_HAVE_TBB=1)
+target_sources(semloc_map PRIVATE $<TARGET_OBJECTS:semloc_proto>)
+add_dependencies(semloc_map semloc_proto)
+target_include_directories(semloc_map SYSTEM PRIVATE ${SEMLOC_PROTO_DIR})
+target_link_libraries(semloc_map PRIVATE protobuf::libprotobuf)
