@@ -1,6 +1,5 @@
 // semloc features: detect and describe the features of one image, time it, write them as CSV.
 #include <algorithm>
-#include <chrono>
 #include <iostream>
 #include <memory>
 
@@ -11,6 +10,7 @@
 #include "semloc/io/image.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
+#include "semloc/util/stopwatch.h"
 
 namespace semloc::cli {
 
@@ -58,10 +58,9 @@ void runFeatures(const FeaturesArgs& a) {
     } else {
       ex = createExtractor(o);
     }
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch timer;
     f = ex->extract(gray, mask);
-    const auto t1 = std::chrono::steady_clock::now();
-    ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    ms.push_back(timer.ms());
   }
   std::sort(ms.begin(), ms.end());
   const double median =

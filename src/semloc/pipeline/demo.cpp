@@ -1,7 +1,6 @@
 #include "semloc/pipeline/demo.h"
 
 #include <algorithm>
-#include <chrono>
 #include <fstream>
 #include <iomanip>
 #include <optional>
@@ -16,6 +15,7 @@
 #include "semloc/synth/generator.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
+#include "semloc/util/stopwatch.h"
 
 namespace semloc {
 
@@ -26,10 +26,6 @@ namespace {
 const std::vector<std::string>& quickSequences() {
   static const std::vector<std::string> s = {"td_yaw", "iva_kibo_trans", "iva_kibo_rot"};
   return s;
-}
-
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 nlohmann::json readJsonIfPresent(const fs::path& p) {
@@ -143,7 +139,7 @@ void makeMaps(const DemoOptions& o, const fs::path& dataset, const fs::path& map
       const auto j = readJsonIfPresent(log);
       if (j.is_object() && j.contains("options") && j["options"] == mo.toJson()) continue;
     }
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch timer;
     if (!seq) seq = loadMapSequence(src);
     BuildProgress bp;
     if (progress)
@@ -155,7 +151,7 @@ void makeMaps(const DemoOptions& o, const fs::path& dataset, const fs::path& map
     writeFileAtomic(
         log,
         nlohmann::json({{"options", mo.toJson()}, {"stats", r.stats.toJson()}}).dump(2) + "\n");
-    stages.push_back({"map " + name, secondsSince(t0)});
+    stages.push_back({"map " + name, timer.seconds()});
   }
 }
 
@@ -163,23 +159,23 @@ void makeMaps(const DemoOptions& o, const fs::path& dataset, const fs::path& map
 
 DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
   o.Check();
-  const auto t_start = std::chrono::steady_clock::now();
+  const Stopwatch total;
   DemoResult res;
   res.out = o.out;
   res.modes = o.modes;
   const fs::path dataset = o.out / "dataset", maps = o.out / "maps", runs = o.out / "runs";
   fs::create_directories(maps);
 
-  auto t0 = std::chrono::steady_clock::now();
+  Stopwatch stage;
   makeDataset(o, dataset, progress);
-  res.stages.push_back({"synth", secondsSince(t0)});
+  res.stages.push_back({"synth", stage.seconds()});
   res.sequences = o.synthOptions().sequences;
 
   makeMaps(o, dataset, maps, progress, res.stages);
 
   // Stage 3: every query sequence in every mode. `semantic` runs on the semantic map (the
   // paper's), the others need the unlabelled keypoints of the full map.
-  t0 = std::chrono::steady_clock::now();
+  stage.restart();
   const SparseMap full = loadMap(maps / "full.map");
   const SparseMap semantic = loadMap(maps / "semantic.map");
   std::vector<SequenceData> sequences;
@@ -213,10 +209,10 @@ DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
       records.push_back({mode_name, si, std::move(s)});
     }
   }
-  res.stages.push_back({"localize", secondsSince(t0)});
+  res.stages.push_back({"localize", stage.seconds()});
 
   // Stage 4: the relative-pose experiment (the paper's image matching) on the full map.
-  t0 = std::chrono::steady_clock::now();
+  stage.restart();
   RelposeExperimentOptions ro;
   ro.sequences = res.sequences;
   ro.threads = o.threads;
@@ -225,19 +221,19 @@ DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
   if (progress) rp = [&progress](size_t d, size_t t) { progress("relpose", d, t); };
   const RelposeExperiment relpose = runRelposeExperiment(full, dataset, ro, rp);
   writeRelposeTables(relpose, o.out / "results");
-  res.stages.push_back({"relpose", secondsSince(t0)});
+  res.stages.push_back({"relpose", stage.seconds()});
 
   // Stage 5: evaluation tables.
-  t0 = std::chrono::steady_clock::now();
+  stage.restart();
   const LocalizationRuns evaluated = evaluateRuns(runs, dataset);
   writeLocalizationTables(evaluated, o.out / "results");
   res.tables_markdown = "## Relocalization\n\n" + evaluated.toMarkdown() +
                         "\n## Relative pose\n\n" + relpose.toMarkdown() + "\n" +
                         semanticVersusBaseline(evaluated);
-  res.stages.push_back({"evaluate", secondsSince(t0)});
+  res.stages.push_back({"evaluate", stage.seconds()});
 
   // Stage 6: the report.
-  t0 = std::chrono::steady_clock::now();
+  stage.restart();
   if (progress) progress("report", 0, 1);
   DemoReportInputs ri;
   ri.options = o;
@@ -253,12 +249,12 @@ DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
                                       sequences, records);
   res.report = o.out / "report" / "index.html";
   fs::create_directories(res.report.parent_path());
-  res.stages.push_back({"report", secondsSince(t0)});
+  res.stages.push_back({"report", stage.seconds()});
   ri.stages = res.stages;
   writeDemoReport(ri, res.report);
   if (progress) progress("report", 1, 1);
 
-  res.total_seconds = secondsSince(t_start);
+  res.total_seconds = total.seconds();
   nlohmann::json j = res.toJson();
   j["options"] = o.toJson();
   j["command_line"] = o.command_line;

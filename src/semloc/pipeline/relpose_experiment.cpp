@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -19,6 +18,7 @@
 #include "semloc/synth/synth_options.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
+#include "semloc/util/stopwatch.h"
 
 namespace semloc {
 
@@ -27,10 +27,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 nlohmann::json numberOrNull(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
@@ -147,7 +143,7 @@ RelposeExperiment runRelposeExperiment(const SparseMap& map, const fs::path& dat
                                        const RelposeExperimentOptions& options,
                                        const RelposeProgress& progress) {
   options.Check();
-  const auto t_start = std::chrono::steady_clock::now();
+  const Stopwatch wall;
   if (map.frames.empty() || map.vocabulary.empty())
     throw InputError("relpose experiment: the map has no frames or no vocabulary");
   if (!fs::is_directory(dataset_dir))
@@ -219,7 +215,7 @@ RelposeExperiment runRelposeExperiment(const SparseMap& map, const fs::path& dat
   auto one = [&](size_t j) {
     const SequenceData& seq = seqs[jobs[j].seq];
     const SequenceFrame& qf = seq.frames[jobs[j].frame];
-    auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch retrieval;
     TwoViewImage query;
     query.gray = loadGray(qf.image);
     query.camera = *seq.camera;
@@ -227,7 +223,7 @@ RelposeExperiment runRelposeExperiment(const SparseMap& map, const fs::path& dat
     const Features qfeat = createExtractor(map.extractor)->extract(query.gray, cv::Mat());
     const auto hits = qfeat.descriptors.empty() ? std::vector<RetrievalResult>{}
                                                 : map.queryFrames(qfeat.descriptors, 1);
-    ms_retrieval[j] = msSince(t0);
+    ms_retrieval[j] = retrieval.ms();
 
     for (size_t m = 0; m < n_modes; ++m) {
       RelposeExperimentPair& p = ex.pairs[j * n_modes + m];
@@ -321,7 +317,7 @@ RelposeExperiment runRelposeExperiment(const SparseMap& map, const fs::path& dat
   for (const auto& p : ex.pairs)
     if (p.map_frame_index >= 0) per_pair.push_back(p.ms_features + p.ms_matching + p.ms_pose);
   ex.mean_ms_pair = per_pair.empty() ? 0.0 : ErrorStats::of(per_pair).mean;
-  ex.wall_seconds = msSince(t_start) / 1000.0;
+  ex.wall_seconds = wall.seconds();
   return ex;
 }
 

@@ -1,9 +1,8 @@
 #include "semloc/pipeline/two_view.h"
 
-#include <chrono>
-
 #include "semloc/matching/semantic_filter.h"
 #include "semloc/util/error.h"
+#include "semloc/util/stopwatch.h"
 
 namespace semloc {
 
@@ -54,10 +53,6 @@ void keepLabelled(Features& f, std::vector<LabelSet>& labels) {
   labels = std::move(kept);
 }
 
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
 }  // namespace
 
 TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const ClassSet& classes,
@@ -67,7 +62,7 @@ TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const Cla
   const auto extractor = createExtractor(options.extractor);
   TwoViewResult r;
 
-  auto t0 = std::chrono::steady_clock::now();
+  Stopwatch timer;
   const bool masked = options.mode == TwoViewMode::kPre;
   const cv::Mat mask_a =
       masked ? maskFromDetections(a.detections, a.gray.size(), class_filter) : cv::Mat();
@@ -81,9 +76,8 @@ TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const Cla
     keepLabelled(r.features0, r.labels0);
     keepLabelled(r.features1, r.labels1);
   }
-  r.ms_features = msSince(t0);
+  r.ms_features = timer.lapMs();
 
-  t0 = std::chrono::steady_clock::now();
   // SURF's Laplacian signs: only same-sign pairs are candidates (MatcherOptions::laplacian_sign).
   const auto signs0 = laplacianSigns(r.features0.keypoints, options.extractor.name);
   const auto signs1 = laplacianSigns(r.features1.keypoints, options.extractor.name);
@@ -103,9 +97,8 @@ TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const Cla
           r.labels0, r.labels1);
       break;
   }
-  r.ms_matching = msSince(t0);
+  r.ms_matching = timer.lapMs();
 
-  t0 = std::chrono::steady_clock::now();
   r.x0.reserve(r.matches.size());
   r.x1.reserve(r.matches.size());
   for (const auto& m : r.matches) {
@@ -116,7 +109,7 @@ TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const Cla
   }
   const double focal = 0.5 * (a.camera.meanFocal() + b.camera.meanFocal());
   r.pose = estimateRelativePose(r.x0, r.x1, focal, options.pose);
-  r.ms_pose = msSince(t0);
+  r.ms_pose = timer.ms();
   return r;
 }
 

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <exception>
 #include <iomanip>
@@ -20,6 +19,7 @@
 #include "semloc/semantic/labels.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
+#include "semloc/util/stopwatch.h"
 #include "semloc/version.h"
 
 namespace semloc {
@@ -229,7 +229,7 @@ nlohmann::json SynthGenerator::sceneJson() const {
 
 SynthSummary SynthGenerator::write(const fs::path& out,
                                    const std::function<void(size_t, size_t)>& progress) const {
-  const auto t_start = std::chrono::steady_clock::now();
+  const Stopwatch timer;
   fs::create_directories(out);
   struct Job {
     size_t session;
@@ -315,7 +315,7 @@ SynthSummary SynthGenerator::write(const fs::path& out,
   for (int t = 0; t < nthreads; ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
-  const auto t_render = std::chrono::steady_clock::now();
+  const double render_seconds = timer.seconds();
 
   // Per-sequence files.
   for (size_t s = 0; s < sessions_.size(); ++s) {
@@ -453,9 +453,8 @@ SynthSummary SynthGenerator::write(const fs::path& out,
     }
     writeFileAtomic(out / "realism.json", st.toJson().dump(2) + "\n");
   }
-  const auto t_end = std::chrono::steady_clock::now();
-  summary.render_seconds = std::chrono::duration<double>(t_render - t_start).count();
-  summary.total_seconds = std::chrono::duration<double>(t_end - t_start).count();
+  summary.render_seconds = render_seconds;
+  summary.total_seconds = timer.seconds();
   return summary;
 }
 
