@@ -14,6 +14,7 @@
 #include "semloc/evaluation/error_stats.h"
 #include "semloc/io/dataset.h"
 #include "semloc/io/image.h"
+#include "semloc/pipeline/relpose_stats.h"
 #include "semloc/pipeline/run_tables.h"
 #include "semloc/synth/synth_options.h"
 #include "semloc/util/atomic_file.h"
@@ -51,45 +52,36 @@ RelposeModeStats computeStats(const std::string& sequence, const std::string& mo
   RelposeModeStats s;
   s.sequence = sequence;
   s.mode = mode;
-  std::vector<double> head, rot, rot_only, ratio, matches, inliers;
+  std::vector<const TwoViewEvaluation*> all, translation, rotation_only;
+  std::vector<double> matches, inliers;
   for (const auto* p : pairs) {
-    ++s.pairs;
-    ratio.push_back(p->eval.correct_ratio);
+    all.push_back(&p->eval);
+    (p->eval.rotation_only ? rotation_only : translation).push_back(&p->eval);
     matches.push_back(p->matches);
     inliers.push_back(p->inliers);
-    s.estimated += p->eval.estimated;
-    s.accurate += p->eval.accurate;
-    if (p->eval.rotation_only) {
-      ++s.rotation_only_pairs;
-      if (p->eval.estimated) {
-        ++s.rotation_only_estimated;
-        rot_only.push_back(p->eval.rotation_deg);
-      }
-    } else {
-      ++s.translation_pairs;
-      if (p->eval.estimated) {
-        ++s.translation_estimated;
-        head.push_back(p->eval.heading_deg);
-        rot.push_back(p->eval.rotation_deg);
-      }
-    }
   }
-  auto meanOr = [](const std::vector<double>& v) {
-    return v.empty() ? kNaN : ErrorStats::of(v).mean;
-  };
-  auto medianOr = [](const std::vector<double>& v) {
-    return v.empty() ? kNaN : ErrorStats::of(v).median;
-  };
+  const RelposeGroupStats a = relposeGroupStats(all);
+  const RelposeGroupStats t = relposeGroupStats(translation);
+  const RelposeGroupStats r = relposeGroupStats(rotation_only);
+  // Errors of a group without an estimated pair are missing (NaN), not 0.
+  auto orNaN = [](const RelposeGroupStats& g, double v) { return g.estimated ? v : kNaN; };
+  s.pairs = a.pairs;
+  s.estimated = a.estimated;
+  s.accurate = a.accurate;
   s.estimated_rate = s.pairs ? static_cast<double>(s.estimated) / s.pairs : 0.0;
   s.accurate_rate = s.pairs ? static_cast<double>(s.accurate) / s.pairs : 0.0;
-  s.mean_heading_deg = meanOr(head);
-  s.mean_rotation_deg = meanOr(rot);
-  s.median_heading_deg = medianOr(head);
-  s.median_rotation_deg = medianOr(rot);
-  s.mean_correct_ratio = ratio.empty() ? 0.0 : ErrorStats::of(ratio).mean;
+  s.translation_pairs = t.pairs;
+  s.translation_estimated = t.estimated;
+  s.mean_heading_deg = orNaN(t, t.mean_heading_deg);
+  s.mean_rotation_deg = orNaN(t, t.mean_rotation_deg);
+  s.median_heading_deg = orNaN(t, t.median_heading_deg);
+  s.median_rotation_deg = orNaN(t, t.median_rotation_deg);
+  s.mean_correct_ratio = a.mean_correct_ratio;
   s.mean_matches = matches.empty() ? 0.0 : ErrorStats::of(matches).mean;
   s.mean_inliers = inliers.empty() ? 0.0 : ErrorStats::of(inliers).mean;
-  s.rotation_only_mean_rotation_deg = meanOr(rot_only);
+  s.rotation_only_pairs = r.pairs;
+  s.rotation_only_estimated = r.estimated;
+  s.rotation_only_mean_rotation_deg = orNaN(r, r.mean_rotation_deg);
   return s;
 }
 

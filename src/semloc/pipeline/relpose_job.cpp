@@ -97,26 +97,12 @@ class PoseLookup {
   std::map<std::string, int64_t> time_of_;
 };
 
+// The pairs with a ground truth and of the given kind.
 RelposeGroupStats groupStats(const std::vector<RelposePairRecord>& records, bool rotation_only) {
-  RelposeGroupStats g;
-  std::vector<double> rot, head, ratio;
-  for (const auto& r : records) {
-    if (!r.has_groundtruth || r.eval.rotation_only != rotation_only) continue;
-    ++g.pairs;
-    ratio.push_back(r.eval.correct_ratio);
-    if (!r.eval.estimated) continue;
-    ++g.estimated;
-    g.accurate += r.eval.accurate;
-    rot.push_back(r.eval.rotation_deg);
-    if (!rotation_only) head.push_back(r.eval.heading_deg);
-  }
-  const ErrorStats r = ErrorStats::of(rot), h = ErrorStats::of(head);
-  g.mean_rotation_deg = r.mean;
-  g.median_rotation_deg = r.median;
-  g.mean_heading_deg = h.mean;
-  g.median_heading_deg = h.median;
-  g.mean_correct_ratio = ErrorStats::of(ratio).mean;
-  return g;
+  std::vector<const TwoViewEvaluation*> group;
+  for (const auto& r : records)
+    if (r.has_groundtruth && r.eval.rotation_only == rotation_only) group.push_back(&r.eval);
+  return relposeGroupStats(group);
 }
 
 nlohmann::json groupJson(const RelposeGroupStats& g) {

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "semloc/pipeline/relpose_stats.h"
 #include "semloc/pipeline/two_view.h"
 
 namespace semloc {
@@ -36,13 +37,6 @@ struct RelposePairRecord {
   bool has_groundtruth = false;
   TwoViewEvaluation eval;  // valid when has_groundtruth (estimated is always set)
   double ms_features = 0, ms_matching = 0, ms_pose = 0;
-};
-
-struct RelposeGroupStats {
-  int pairs = 0, estimated = 0, accurate = 0;
-  double mean_rotation_deg = 0, median_rotation_deg = 0;
-  double mean_heading_deg = 0, median_heading_deg = 0;
-  double mean_correct_ratio = 0;
 };
 
 struct RelposeSummary {

@@ -1,0 +1,28 @@
+#include "semloc/pipeline/relpose_stats.h"
+
+#include "semloc/evaluation/error_stats.h"
+
+namespace semloc {
+
+RelposeGroupStats relposeGroupStats(const std::vector<const TwoViewEvaluation*>& pairs) {
+  RelposeGroupStats g;
+  std::vector<double> rot, head, ratio;
+  for (const TwoViewEvaluation* e : pairs) {
+    ++g.pairs;
+    ratio.push_back(e->correct_ratio);
+    if (!e->estimated) continue;
+    ++g.estimated;
+    g.accurate += e->accurate;
+    rot.push_back(e->rotation_deg);
+    if (!e->rotation_only) head.push_back(e->heading_deg);
+  }
+  const ErrorStats r = ErrorStats::of(rot), h = ErrorStats::of(head);
+  g.mean_rotation_deg = r.mean;
+  g.median_rotation_deg = r.median;
+  g.mean_heading_deg = h.mean;
+  g.median_heading_deg = h.median;
+  g.mean_correct_ratio = ErrorStats::of(ratio).mean;
+  return g;
+}
+
+}  // namespace semloc
