@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "semloc/util/statistics.h"
+
 namespace semloc {
 
 ErrorStats ErrorStats::of(std::vector<double> v) {
@@ -13,7 +15,7 @@ ErrorStats ErrorStats::of(std::vector<double> v) {
   const size_t n = v.size();
   s.min = v.front();
   s.max = v.back();
-  s.median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  s.median = semloc::median(v);
   double sum = 0, sq = 0;
   for (double x : v) {
     sum += x;
