@@ -4,7 +4,7 @@
 #include <memory>
 #include <set>
 
-#include "semloc/evaluation/two_view_metrics.h"
+#include "semloc/geometry/epipolar.h"
 #include "semloc/util/error.h"
 
 namespace semloc {
