@@ -10,6 +10,7 @@
 #include "semloc/io/image.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
+#include "semloc/util/statistics.h"
 #include "semloc/util/stopwatch.h"
 
 namespace semloc::cli {
@@ -58,11 +59,8 @@ void runFeatures(const FeaturesArgs& a) {
     f = ex->extract(gray, mask);
     ms.push_back(timer.ms());
   }
-  std::sort(ms.begin(), ms.end());
-  const double median =
-      ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
   std::cout << "keypoints " << f.size() << "\n";
-  std::cout << "time_ms " << median << " (median of " << a.repeat << ")\n";
+  std::cout << "time_ms " << median(ms) << " (median of " << a.repeat << ")\n";
   if (!a.out.empty()) {
     writeFileAtomic(a.out, featuresToCsv(f));
     std::cout << "wrote " << a.out << "\n";

@@ -159,33 +159,16 @@ void makeMaps(const DemoOptions& o, const fs::path& dataset, const fs::path& map
 
 }  // namespace
 
-DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
-  o.Check();
-  const Stopwatch total;
-  DemoResult res;
-  res.out = o.out;
-  res.modes = o.modes;
-  const fs::path dataset = o.out / "dataset", maps = o.out / "maps", runs = o.out / "runs";
-  fs::create_directories(maps);
+namespace {
 
-  Stopwatch stage;
-  makeDataset(o, dataset, progress);
-  res.stages.push_back({"synth", stage.seconds()});
-  res.sequences = o.synthOptions().sequences;
-
-  makeMaps(o, dataset, maps, progress, res.stages);
-
-  // Stage 3: every query sequence in every mode. `semantic` runs on the semantic map (the
-  // paper's), the others need the unlabelled keypoints of the full map.
-  stage.restart();
-  const SparseMap full = loadMap(maps / "full.map");
-  const SparseMap semantic = loadMap(maps / "semantic.map");
-  std::vector<SequenceData> sequences;
+// Stage 3: every query sequence in every mode. `semantic` runs on the semantic map (the paper's),
+// the others need the unlabelled keypoints of the full map.
+std::vector<DemoRun> localizeAll(const DemoOptions& o, const SparseMap& full,
+                                 const SparseMap& semantic,
+                                 const std::vector<SequenceData>& sequences, const fs::path& runs,
+                                 const DemoProgress& progress) {
   size_t total_frames = 0;
-  for (const auto& name : res.sequences) {
-    sequences.push_back(readSequence(dataset / name));
-    total_frames += sequences.back().frames.size() * o.modes.size();
-  }
+  for (const SequenceData& seq : sequences) total_frames += seq.frames.size() * o.modes.size();
   std::vector<DemoRun> records;
   size_t done = 0;
   for (const auto& mode_name : o.modes) {
@@ -211,32 +194,31 @@ DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
       records.push_back({mode_name, si, std::move(s)});
     }
   }
-  res.stages.push_back({"localize", stage.seconds()});
+  return records;
+}
 
-  // Stage 4: the relative-pose experiment (the paper's image matching) on the full map.
-  stage.restart();
+// Stage 4: the relative-pose experiment (the paper's image matching) on the full map.
+RelposeExperiment relposeOnFullMap(const DemoOptions& o, const SparseMap& full,
+                                   const fs::path& dataset,
+                                   const std::vector<std::string>& sequences,
+                                   const DemoProgress& progress) {
   RelposeExperimentOptions ro;
-  ro.sequences = res.sequences;
+  ro.sequences = sequences;
   ro.threads = o.threads;
   ro.two_view.matcher.seed = o.seed;
   RelposeProgress rp;
   if (progress) rp = [&progress](size_t d, size_t t) { progress("relpose", d, t); };
   const RelposeExperiment relpose = runRelposeExperiment(full, dataset, ro, rp);
   writeRelposeTables(relpose, o.out / "results");
-  res.stages.push_back({"relpose", stage.seconds()});
+  return relpose;
+}
 
-  // Stage 5: evaluation tables.
-  stage.restart();
-  const LocalizationRuns evaluated = evaluateRuns(runs, dataset);
-  writeLocalizationTables(evaluated, o.out / "results");
-  res.tables_markdown = "## Relocalization\n\n" + evaluated.toMarkdown() +
-                        "\n## Relative pose\n\n" + relpose.toMarkdown() + "\n" +
-                        semanticVersusBaseline(evaluated);
-  res.stages.push_back({"evaluate", stage.seconds()});
-
-  // Stage 6: the report.
-  stage.restart();
-  if (progress) progress("report", 0, 1);
+// What the report shows besides the tables: settings, the scene, both maps' summaries and the
+// match pictures.
+DemoReportInputs reportInputs(const DemoOptions& o, const fs::path& dataset, const fs::path& maps,
+                              const SparseMap& full, const SparseMap& semantic,
+                              const std::vector<SequenceData>& sequences,
+                              const std::vector<DemoRun>& records) {
   DemoReportInputs ri;
   ri.options = o;
   ri.scene = readJsonIfPresent(dataset / "scene.json");
@@ -245,13 +227,55 @@ DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
   ri.semantic_map = mapInfo(semantic);
   ri.semantic_map["file_bytes"] = fs::file_size(maps / "semantic.map");
   ri.dataset_dir = dataset;
-  ri.runs = evaluated;
-  ri.relpose = relpose;
   ri.match_figures = demoMatchFigures(o.modes, o.seed, full, semantic, dataset / kMapSequenceName,
                                       sequences, records);
+  return ri;
+}
+
+}  // namespace
+
+DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
+  o.Check();
+  const Stopwatch total;
+  DemoResult res;
+  res.out = o.out;
+  res.modes = o.modes;
+  const fs::path dataset = o.out / "dataset", maps = o.out / "maps", runs = o.out / "runs";
+  fs::create_directories(maps);
+
+  Stopwatch stage;
+  makeDataset(o, dataset, progress);
+  res.stages.push_back({"synth", stage.lapSeconds()});
+  res.sequences = o.synthOptions().sequences;
+  makeMaps(o, dataset, maps, progress, res.stages);
+
+  stage.restart();
+  const SparseMap full = loadMap(maps / "full.map");
+  const SparseMap semantic = loadMap(maps / "semantic.map");
+  std::vector<SequenceData> sequences;
+  for (const auto& name : res.sequences) sequences.push_back(readSequence(dataset / name));
+  const std::vector<DemoRun> records = localizeAll(o, full, semantic, sequences, runs, progress);
+  res.stages.push_back({"localize", stage.lapSeconds()});
+
+  const RelposeExperiment relpose = relposeOnFullMap(o, full, dataset, res.sequences, progress);
+  res.stages.push_back({"relpose", stage.lapSeconds()});
+
+  // Stage 5: evaluation tables.
+  const LocalizationRuns evaluated = evaluateRuns(runs, dataset);
+  writeLocalizationTables(evaluated, o.out / "results");
+  res.tables_markdown = "## Relocalization\n\n" + evaluated.toMarkdown() +
+                        "\n## Relative pose\n\n" + relpose.toMarkdown() + "\n" +
+                        semanticVersusBaseline(evaluated);
+  res.stages.push_back({"evaluate", stage.lapSeconds()});
+
+  // Stage 6: the report.
+  if (progress) progress("report", 0, 1);
+  DemoReportInputs ri = reportInputs(o, dataset, maps, full, semantic, sequences, records);
+  ri.runs = evaluated;
+  ri.relpose = relpose;
   res.report = o.out / "report" / "index.html";
   fs::create_directories(res.report.parent_path());
-  res.stages.push_back({"report", stage.seconds()});
+  res.stages.push_back({"report", stage.lapSeconds()});
   ri.stages = res.stages;
   writeDemoReport(ri, res.report);
   if (progress) progress("report", 1, 1);

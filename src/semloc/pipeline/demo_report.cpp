@@ -156,8 +156,10 @@ std::string semanticVersusBaseline(const LocalizationRuns& runs) {
   return out.str();
 }
 
-void writeDemoReport(const DemoReportInputs& in, const fs::path& html_path) {
-  HtmlReport rep("semloc demo: semantic relocalization on the synthetic ISS module");
+namespace {
+
+// The inputs block: dataset, detections, extractor, maps, modes, command.
+void addReportInputs(HtmlReport& rep, const DemoReportInputs& in) {
   const auto& settings = in.scene.contains("settings") ? in.scene["settings"] : nlohmann::json();
   std::string generator = "?";
   if (in.scene.contains("generator"))
@@ -187,7 +189,10 @@ void writeDemoReport(const DemoReportInputs& in, const fs::path& html_path) {
                    "0.3 m and 5 deg, frames not localized count as failures");
   rep.addInput("command",
                in.options.command_line.empty() ? "semloc demo" : in.options.command_line);
+}
 
+// Summary: the semantic modes against the baseline.
+void addSummarySection(HtmlReport& rep, const DemoReportInputs& in) {
   rep.addSection("Summary");
   rep.addParagraph(
       "Each query sequence was recorded in the same module years after the map survey, after "
@@ -197,8 +202,10 @@ void writeDemoReport(const DemoReportInputs& in, const fs::path& html_path) {
     std::istringstream lines(semanticVersusBaseline(in.runs));
     for (std::string line; std::getline(lines, line);) rep.addParagraph(line);
   }
+}
 
-  // Localization.
+// Relocalization: success rates, error CDFs and the tables.
+void addLocalizationSection(HtmlReport& rep, const DemoReportInputs& in) {
   rep.addSection("Relocalization against the map");
   const std::vector<Table> tables = in.runs.tables();
   for (const auto& t : tables)
@@ -221,8 +228,10 @@ void writeDemoReport(const DemoReportInputs& in, const fs::path& html_path) {
   rep.addSvg(rotationErrorCdf(rot, "Rotation error, all sequences"),
              "CDF of the rotation error per mode over every query frame.");
   for (const auto& t : tables) rep.addTable(t);
+}
 
-  // Trajectories (the paper's tb_yaw figures).
+// Camera position and yaw over time of one sequence (the paper's tb_yaw figures).
+void addTrajectorySection(HtmlReport& rep, const DemoReportInputs& in) {
   std::string traj_seq = in.trajectory_sequence;
   bool have = false;
   for (const auto& s : in.runs.sequences) have = have || s == traj_seq;
@@ -239,8 +248,10 @@ void writeDemoReport(const DemoReportInputs& in, const fs::path& html_path) {
                      mode + ".");
     }
   }
+}
 
-  // Relative pose.
+// The paper's image-matching experiment: error CDFs and tables.
+void addRelposeSection(HtmlReport& rep, const DemoReportInputs& in) {
   rep.addSection("Relative pose: the paper's image-matching experiment");
   rep.addParagraph(
       "Each query frame is paired with its most similar map frame (vocabulary tree); the "
@@ -262,8 +273,10 @@ void writeDemoReport(const DemoReportInputs& in, const fs::path& html_path) {
   rep.addSvg(relativeRotationErrorCdf(rrot, "Relative rotation error"),
              "CDF of the relative rotation error per mode (every pair).");
   for (const auto& t : in.relpose.tables()) rep.addTable(t);
+}
 
-  // Match pictures.
+// Matches of the best and the worst frames.
+void addMatchPictures(HtmlReport& rep, const DemoReportInputs& in) {
   if (!in.match_figures.empty()) {
     rep.addSection("Matches of the best and the worst frames");
     rep.addParagraph(
@@ -271,7 +284,10 @@ void writeDemoReport(const DemoReportInputs& in, const fs::path& html_path) {
         "inlier matches green and outliers red.");
     for (const auto& m : in.match_figures) rep.addImage(matchFigure(m), m.title, m.title);
   }
+}
 
+// Seconds per demo stage.
+void addTimingSection(HtmlReport& rep, const DemoReportInputs& in) {
   rep.addSection("Time per stage");
   Table timing;
   timing.title = "demo stages";
@@ -284,6 +300,19 @@ void writeDemoReport(const DemoReportInputs& in, const fs::path& html_path) {
   }
   timing.addRow("total", {total}, 3);
   rep.addTable(timing);
+}
+
+}  // namespace
+
+void writeDemoReport(const DemoReportInputs& in, const fs::path& html_path) {
+  HtmlReport rep("semloc demo: semantic relocalization on the synthetic ISS module");
+  addReportInputs(rep, in);
+  addSummarySection(rep, in);
+  addLocalizationSection(rep, in);
+  addTrajectorySection(rep, in);
+  addRelposeSection(rep, in);
+  addMatchPictures(rep, in);
+  addTimingSection(rep, in);
   rep.write(html_path);
 }
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -131,6 +132,204 @@ const RelposeModeStats* RelposeExperiment::find(const std::string& sequence,
   return nullptr;
 }
 
+namespace {
+
+// One query frame of the experiment: its sequence and frame index.
+struct QueryJob {
+  size_t seq = 0, frame = 0;
+};
+
+// What the experiment reads before it runs: the map survey (images, detections and true poses
+// of the map frames), each map frame's survey frame, the query sequences and the query frames.
+struct ExperimentData {
+  SequenceData survey;
+  std::vector<size_t> survey_of_frame;  // per map frame
+  std::vector<std::string> names;       // query sequences, in table order
+  std::vector<SequenceData> seqs;
+  std::vector<QueryJob> jobs;
+};
+
+void requireDetections(const SequenceData& s, bool semantic) {
+  if (semantic && !s.detections)
+    throw InputError((s.dir / "detections.json").string() +
+                     ": not found (modes pre/post need detections)");
+}
+
+// The survey frame of each map frame (by key), which must have a true pose.
+std::vector<size_t> surveyFramesOfMap(const SparseMap& map, const SequenceData& survey) {
+  std::map<std::string, size_t> survey_index;
+  for (size_t i = 0; i < survey.frames.size(); ++i) survey_index[survey.frames[i].key] = i;
+  std::vector<size_t> out(map.frames.size());
+  for (size_t f = 0; f < map.frames.size(); ++f) {
+    const auto it = survey_index.find(map.frames[f].name);
+    if (it == survey_index.end())
+      throw InputError((survey.dir / "gray.txt").string() + ": map frame '" + map.frames[f].name +
+                       "' is not in the survey");
+    if (!survey.frames[it->second].T_world_cam)
+      throw InputError((survey.dir / "groundtruth.txt").string() + ": no pose for map frame '" +
+                       map.frames[f].name + "'");
+    out[f] = it->second;
+  }
+  return out;
+}
+
+// The query sequences (options.sequences, or every sequence but the survey in table order).
+std::vector<std::string> querySequenceNames(const fs::path& dataset_dir,
+                                            const RelposeExperimentOptions& options) {
+  std::vector<std::string> names = options.sequences;
+  if (names.empty()) {
+    for (const auto& d : listSequences(dataset_dir))
+      if (d.filename() != kMapSequenceName) names.push_back(d.filename().string());
+    names = orderNames(names, synthSequenceNames());
+  }
+  if (names.empty()) throw InputError(dataset_dir.string() + ": no query sequences");
+  return names;
+}
+
+SequenceData readQuerySequence(const fs::path& dir, bool semantic) {
+  if (!fs::is_directory(dir)) throw InputError(dir.string() + ": sequence folder not found");
+  SequenceData s = readSequence(dir, {.require_groundtruth = true});
+  if (!s.camera) throw InputError(s.dir.string() + ": no calibration for gray/");
+  requireDetections(s, semantic);
+  for (const auto& f : s.frames)
+    if (!f.T_world_cam)
+      throw InputError((s.dir / "groundtruth.txt").string() + ": no pose for timestamp " +
+                       std::to_string(f.timestamp_ns));
+  return s;
+}
+
+ExperimentData readExperimentData(const SparseMap& map, const fs::path& dataset_dir,
+                                  const RelposeExperimentOptions& options, bool semantic) {
+  ExperimentData d;
+  d.survey = readSequence(dataset_dir / kMapSequenceName, {.require_groundtruth = true});
+  requireDetections(d.survey, semantic);
+  d.survey_of_frame = surveyFramesOfMap(map, d.survey);
+  d.names = querySequenceNames(dataset_dir, options);
+  for (const auto& n : d.names) d.seqs.push_back(readQuerySequence(dataset_dir / n, semantic));
+  for (size_t s = 0; s < d.seqs.size(); ++s)
+    for (size_t f : pickFrames(d.seqs[s].frames.size(), options.max_frames))
+      d.jobs.push_back({s, f});
+  return d;
+}
+
+// The retrieved map frame's image, camera and detections, with its map features as its
+// whole-image features when the map keeps them all (baseline and post reuse them).
+TwoViewImage mapFrameImage(const SparseMap& map, const ExperimentData& d, int f,
+                           Features& features) {
+  const SequenceFrame& sf = d.survey.frames[d.survey_of_frame.at(static_cast<size_t>(f))];
+  TwoViewImage ref;
+  ref.gray = loadGray(sf.image);
+  if (ref.gray.cols != map.camera.width || ref.gray.rows != map.camera.height)
+    throw InputError(sf.image.string() + ": image size differs from the map's camera");
+  ref.camera = map.camera;
+  ref.detections = detectionsOf(d.survey, sf.key, ref.gray.size());
+  if (map.keep == "all") {
+    features.keypoints = map.frames[f].keypoints;
+    features.descriptors = map.frames[f].descriptors;
+    features.norm = map.descriptor_norm;
+    ref.unmasked = &features;
+  }
+  return ref;
+}
+
+// One pair in one mode: the two-view pipeline and its evaluation against the true pose.
+void runPairMode(const SparseMap& map, const TwoViewImage& query, const TwoViewImage& ref,
+                 const Rigid3& T_ref_query, TwoViewOptions o, RelposeExperimentPair& p) {
+  o.extractor = map.extractor;
+  const TwoViewResult r = runTwoView(query, ref, map.classes, o);
+  p.keypoints_query = static_cast<int>(r.features0.size());
+  p.keypoints_map = static_cast<int>(r.features1.size());
+  p.matches = static_cast<int>(r.matches.size());
+  p.inliers = r.pose.num_inliers;
+  p.pose_rotation_only = r.pose.success && r.pose.rotation_only;
+  p.eval = evaluateTwoView(r, ref.camera, T_ref_query, o);
+  p.ms_features = r.ms_features;
+  p.ms_matching = r.ms_matching;
+  p.ms_pose = r.ms_pose;
+}
+
+// One query frame: retrieval of its best map frame (timed), then every mode on that pair.
+// `pairs` are the query's records, one per mode. Returns the retrieval milliseconds.
+double runQuery(const SparseMap& map, const ExperimentData& d, const QueryJob& job,
+                const RelposeExperimentOptions& options, const std::vector<std::string>& modes,
+                RelposeExperimentPair* pairs) {
+  const SequenceData& seq = d.seqs[job.seq];
+  const SequenceFrame& qf = seq.frames[job.frame];
+  const Stopwatch retrieval;
+  TwoViewImage query;
+  query.gray = loadGray(qf.image);
+  query.camera = *seq.camera;
+  query.detections = detectionsOf(seq, qf.key, query.gray.size());
+  const Features qfeat = createExtractor(map.extractor)->extract(query.gray, cv::Mat());
+  const auto hits = qfeat.descriptors.empty() ? std::vector<RetrievalResult>{}
+                                              : map.queryFrames(qfeat.descriptors, 1);
+  const double ms = retrieval.ms();
+  for (size_t m = 0; m < modes.size(); ++m) {
+    pairs[m].sequence = seq.name;
+    pairs[m].mode = modes[m];
+    pairs[m].query = qf.key;
+  }
+  if (hits.empty()) return ms;
+  const int f = hits.front().frame;
+  Features ref_features;
+  const TwoViewImage ref = mapFrameImage(map, d, f, ref_features);
+  query.unmasked = &qfeat;  // extracted for retrieval: baseline and post reuse it
+  const SequenceFrame& sf = d.survey.frames[d.survey_of_frame.at(static_cast<size_t>(f))];
+  const Rigid3 T_ref_query = relativePose(*qf.T_world_cam, *sf.T_world_cam);
+  for (size_t m = 0; m < modes.size(); ++m) {
+    RelposeExperimentPair& p = pairs[m];
+    p.map_frame = map.frames[f].name;
+    p.map_frame_index = f;
+    p.retrieval_score = hits.front().score;
+    p.baseline_m = T_ref_query.translation().norm();
+    TwoViewOptions o = options.two_view;
+    o.mode = options.modes[m];
+    runPairMode(map, query, ref, T_ref_query, o, p);
+  }
+  return ms;
+}
+
+// Statistics per sequence and mode, then pooled over the sequences ("all").
+void addStats(RelposeExperiment& ex) {
+  auto select = [&](const std::string* sequence, const std::string& mode) {
+    std::vector<const RelposeExperimentPair*> sel;
+    for (const auto& p : ex.pairs)
+      if ((!sequence || p.sequence == *sequence) && p.mode == mode) sel.push_back(&p);
+    return sel;
+  };
+  for (const auto& name : ex.sequences)
+    for (const auto& mode : ex.modes)
+      ex.stats.push_back(computeStats(name, mode, select(&name, mode)));
+  for (const auto& mode : ex.modes)
+    ex.stats.push_back(computeStats("all", mode, select(nullptr, mode)));
+}
+
+nlohmann::json experimentSettings(const SparseMap& map, const RelposeExperimentOptions& options,
+                                  size_t query_frames) {
+  return {{"extractor", map.extractor.toJson()},
+          {"static_only", options.two_view.static_only},
+          {"matcher_ratio", options.two_view.matcher.ratio},
+          {"epipolar_threshold", options.two_view.correct.epipolar_threshold},
+          {"rotation_only_baseline_m", options.two_view.correct.rotation_only_baseline},
+          {"accurate_rotation_deg", options.two_view.accurate_rotation_deg},
+          {"accurate_heading_deg", options.two_view.accurate_heading_deg},
+          {"max_frames", options.max_frames},
+          {"query_frames", query_frames},
+          {"map_frames", map.frames.size()}};
+}
+
+// Runs one(j) for j in [0, n) on `threads` workers (TBB; 0 = all cores, 1 = this thread).
+void forEachJob(size_t n, int threads, const std::function<void(size_t)>& one) {
+  if (threads == 1) {
+    for (size_t j = 0; j < n; ++j) one(j);
+    return;
+  }
+  tbb::task_arena arena(threads == 0 ? tbb::task_arena::automatic : threads);
+  arena.execute([&] { tbb::parallel_for(size_t{0}, n, [&](size_t j) { one(j); }); });
+}
+
+}  // namespace
+
 RelposeExperiment runRelposeExperiment(const SparseMap& map, const fs::path& dataset_dir,
                                        const RelposeExperimentOptions& options,
                                        const RelposeProgress& progress) {
@@ -142,167 +341,28 @@ RelposeExperiment runRelposeExperiment(const SparseMap& map, const fs::path& dat
     throw InputError(dataset_dir.string() + ": dataset folder not found");
   bool semantic = false;
   for (auto m : options.modes) semantic = semantic || m != TwoViewMode::kBaseline;
-
   RelposeExperiment ex;
   ex.dataset_dir = dataset_dir.string();
   for (auto m : options.modes) ex.modes.push_back(twoViewModeName(m));
+  const ExperimentData data = readExperimentData(map, dataset_dir, options, semantic);
+  ex.sequences = data.names;
 
-  // The map survey: images, detections and true poses of the map frames, by key.
-  const fs::path survey_dir = dataset_dir / kMapSequenceName;
-  const SequenceData survey = readSequence(survey_dir, {.require_groundtruth = true});
-  if (semantic && !survey.detections)
-    throw InputError((survey_dir / "detections.json").string() +
-                     ": not found (modes pre/post need detections)");
-  std::map<std::string, size_t> survey_index;
-  for (size_t i = 0; i < survey.frames.size(); ++i) survey_index[survey.frames[i].key] = i;
-  std::vector<size_t> survey_of_frame(map.frames.size());
-  for (size_t f = 0; f < map.frames.size(); ++f) {
-    const auto it = survey_index.find(map.frames[f].name);
-    if (it == survey_index.end())
-      throw InputError((survey_dir / "gray.txt").string() + ": map frame '" + map.frames[f].name +
-                       "' is not in the survey");
-    if (!survey.frames[it->second].T_world_cam)
-      throw InputError((survey_dir / "groundtruth.txt").string() + ": no pose for map frame '" +
-                       map.frames[f].name + "'");
-    survey_of_frame[f] = it->second;
-  }
-
-  // The query sequences.
-  std::vector<std::string> names = options.sequences;
-  if (names.empty()) {
-    for (const auto& d : listSequences(dataset_dir))
-      if (d.filename() != kMapSequenceName) names.push_back(d.filename().string());
-    names = orderNames(names, synthSequenceNames());
-  }
-  if (names.empty()) throw InputError(dataset_dir.string() + ": no query sequences");
-  std::vector<SequenceData> seqs;
-  for (const auto& n : names) {
-    if (!fs::is_directory(dataset_dir / n))
-      throw InputError((dataset_dir / n).string() + ": sequence folder not found");
-    seqs.push_back(readSequence(dataset_dir / n, {.require_groundtruth = true}));
-    const SequenceData& s = seqs.back();
-    if (!s.camera) throw InputError(s.dir.string() + ": no calibration for gray/");
-    if (semantic && !s.detections)
-      throw InputError((s.dir / "detections.json").string() +
-                       ": not found (modes pre/post need detections)");
-    for (const auto& f : s.frames)
-      if (!f.T_world_cam)
-        throw InputError((s.dir / "groundtruth.txt").string() + ": no pose for timestamp " +
-                         std::to_string(f.timestamp_ns));
-  }
-  ex.sequences = names;
-
-  struct Job {
-    size_t seq, frame;
-  };
-  std::vector<Job> jobs;
-  for (size_t s = 0; s < seqs.size(); ++s)
-    for (size_t f : pickFrames(seqs[s].frames.size(), options.max_frames)) jobs.push_back({s, f});
-  const size_t n_modes = options.modes.size();
-  ex.pairs.resize(jobs.size() * n_modes);
-  std::vector<double> ms_retrieval(jobs.size(), 0);
-
+  const size_t n_modes = options.modes.size(), n_jobs = data.jobs.size();
+  ex.pairs.resize(n_jobs * n_modes);
+  std::vector<double> ms_retrieval(n_jobs, 0);
   std::atomic<size_t> done{0};
   std::mutex progress_mutex;
-  auto one = [&](size_t j) {
-    const SequenceData& seq = seqs[jobs[j].seq];
-    const SequenceFrame& qf = seq.frames[jobs[j].frame];
-    const Stopwatch retrieval;
-    TwoViewImage query;
-    query.gray = loadGray(qf.image);
-    query.camera = *seq.camera;
-    query.detections = detectionsOf(seq, qf.key, query.gray.size());
-    const Features qfeat = createExtractor(map.extractor)->extract(query.gray, cv::Mat());
-    const auto hits = qfeat.descriptors.empty() ? std::vector<RetrievalResult>{}
-                                                : map.queryFrames(qfeat.descriptors, 1);
-    ms_retrieval[j] = retrieval.ms();
-
-    for (size_t m = 0; m < n_modes; ++m) {
-      RelposeExperimentPair& p = ex.pairs[j * n_modes + m];
-      p.sequence = seq.name;
-      p.mode = ex.modes[m];
-      p.query = qf.key;
-    }
-    if (!hits.empty()) {
-      const int f = hits.front().frame;
-      const SequenceFrame& sf = survey.frames[survey_of_frame.at(static_cast<size_t>(f))];
-      TwoViewImage ref;
-      ref.gray = loadGray(sf.image);
-      if (ref.gray.cols != map.camera.width || ref.gray.rows != map.camera.height)
-        throw InputError(sf.image.string() + ": image size differs from the map's camera");
-      ref.camera = map.camera;
-      ref.detections = detectionsOf(survey, sf.key, ref.gray.size());
-      // The map frame's own features are the whole-image features of its image with the map's
-      // extractor (a full map keeps them all), and the query's were extracted for retrieval:
-      // baseline and post reuse both instead of extracting them again.
-      Features ref_features;
-      query.unmasked = &qfeat;
-      if (map.keep == "all") {
-        ref_features.keypoints = map.frames[f].keypoints;
-        ref_features.descriptors = map.frames[f].descriptors;
-        ref_features.norm = map.descriptor_norm;
-        ref.unmasked = &ref_features;
-      }
-      const Rigid3 T_ref_query = relativePose(*qf.T_world_cam, *sf.T_world_cam);
-      for (size_t m = 0; m < n_modes; ++m) {
-        RelposeExperimentPair& p = ex.pairs[j * n_modes + m];
-        p.map_frame = map.frames[f].name;
-        p.map_frame_index = f;
-        p.retrieval_score = hits.front().score;
-        p.baseline_m = T_ref_query.translation().norm();
-        TwoViewOptions o = options.two_view;
-        o.mode = options.modes[m];
-        o.extractor = map.extractor;
-        const TwoViewResult r = runTwoView(query, ref, map.classes, o);
-        p.keypoints_query = static_cast<int>(r.features0.size());
-        p.keypoints_map = static_cast<int>(r.features1.size());
-        p.matches = static_cast<int>(r.matches.size());
-        p.inliers = r.pose.num_inliers;
-        p.pose_rotation_only = r.pose.success && r.pose.rotation_only;
-        p.eval = evaluateTwoView(r, ref.camera, T_ref_query, o);
-        p.ms_features = r.ms_features;
-        p.ms_matching = r.ms_matching;
-        p.ms_pose = r.ms_pose;
-      }
-    }
+  forEachJob(n_jobs, options.threads, [&](size_t j) {
+    ms_retrieval[j] = runQuery(map, data, data.jobs[j], options, ex.modes, &ex.pairs[j * n_modes]);
     const size_t d = ++done;
     if (progress) {
       std::lock_guard<std::mutex> lock(progress_mutex);
-      progress(d, jobs.size());
+      progress(d, n_jobs);
     }
-  };
-  if (options.threads == 1) {
-    for (size_t j = 0; j < jobs.size(); ++j) one(j);
-  } else {
-    tbb::task_arena arena(options.threads == 0 ? tbb::task_arena::automatic : options.threads);
-    arena.execute([&] { tbb::parallel_for(size_t{0}, jobs.size(), [&](size_t j) { one(j); }); });
-  }
+  });
 
-  // Statistics per sequence and mode, then pooled.
-  for (const auto& name : ex.sequences)
-    for (const auto& mode : ex.modes) {
-      std::vector<const RelposeExperimentPair*> sel;
-      for (const auto& p : ex.pairs)
-        if (p.sequence == name && p.mode == mode) sel.push_back(&p);
-      ex.stats.push_back(computeStats(name, mode, sel));
-    }
-  for (const auto& mode : ex.modes) {
-    std::vector<const RelposeExperimentPair*> sel;
-    for (const auto& p : ex.pairs)
-      if (p.mode == mode) sel.push_back(&p);
-    ex.stats.push_back(computeStats("all", mode, sel));
-  }
-
-  ex.settings = {{"extractor", map.extractor.toJson()},
-                 {"static_only", options.two_view.static_only},
-                 {"matcher_ratio", options.two_view.matcher.ratio},
-                 {"epipolar_threshold", options.two_view.correct.epipolar_threshold},
-                 {"rotation_only_baseline_m", options.two_view.correct.rotation_only_baseline},
-                 {"accurate_rotation_deg", options.two_view.accurate_rotation_deg},
-                 {"accurate_heading_deg", options.two_view.accurate_heading_deg},
-                 {"max_frames", options.max_frames},
-                 {"query_frames", jobs.size()},
-                 {"map_frames", map.frames.size()}};
+  addStats(ex);
+  ex.settings = experimentSettings(map, options, n_jobs);
   ex.threads = options.threads;
   ex.mean_ms_retrieval = ms_retrieval.empty() ? 0.0 : ErrorStats::of(ms_retrieval).mean;
   std::vector<double> per_pair;

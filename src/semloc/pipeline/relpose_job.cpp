@@ -183,103 +183,119 @@ std::string RelposeSummary::toCsv() const {
   return o.str();
 }
 
-RelposeSummary runRelposeJob(const RelposeJob& job,
-                             const std::function<void(size_t, size_t)>& progress) {
-  job.options.Check();
-  if (job.pairs.empty()) throw InputError("relpose: no pairs given");
-  std::error_code ec;
-  if (!fs::is_directory(job.images_dir, ec))
-    throw InputError(job.images_dir.string() + ": no such image folder");
+namespace {
 
+// The job's classes and detections: a detections file, a folder of YOLO label files, or none
+// (baseline only).
+struct JobDetections {
   ClassSet classes = ClassSet::defaultIss();
-  if (job.classes) classes = loadClassSet(*job.classes);
   DetectionSet detections;
-  detections.classes = classes;
-  std::error_code dir_ec;
-  const bool yolo = job.detections && fs::is_directory(*job.detections, dir_ec);
-  if (job.detections && !yolo) {
-    detections = loadDetections(*job.detections, job.classes ? &classes : nullptr);
-    classes = detections.classes;
-  } else if (!yolo && job.options.mode != TwoViewMode::kBaseline) {
+  bool yolo = false;
+};
+
+JobDetections loadJobDetections(const RelposeJob& job) {
+  JobDetections d;
+  if (job.classes) d.classes = loadClassSet(*job.classes);
+  d.detections.classes = d.classes;
+  std::error_code ec;
+  d.yolo = job.detections && fs::is_directory(*job.detections, ec);
+  if (job.detections && !d.yolo) {
+    d.detections = loadDetections(*job.detections, job.classes ? &d.classes : nullptr);
+    d.classes = d.detections.classes;
+  } else if (!d.yolo && job.options.mode != TwoViewMode::kBaseline) {
     throw InputError("relpose: mode '" + twoViewModeName(job.options.mode) +
                      "' needs detections (--detections FILE)");
   }
-  std::optional<PoseLookup> poses;
-  if (job.poses) poses.emplace(pairPoses(*job.poses, job.images_dir));
+  return d;
+}
 
-  RelposeSummary summary;
-  summary.mode = twoViewModeName(job.options.mode);
-  std::map<std::string, TwoViewImage> cache;  // images are often shared between pairs
-  std::optional<Camera> camera;
-  auto load = [&](const std::string& name) -> const TwoViewImage& {
-    if (auto it = cache.find(name); it != cache.end()) return it->second;
+// Loads the pairs' images with their camera (resolved once, from the first image) and
+// detections, keeping the last few (images are often shared between pairs).
+class PairImages {
+ public:
+  PairImages(const RelposeJob& job, const JobDetections& detections, RelposeSummary& summary)
+      : job_(job), det_(detections), summary_(summary) {}
+
+  const TwoViewImage& load(const std::string& name) {
+    if (auto it = cache_.find(name); it != cache_.end()) return it->second;
     TwoViewImage img;
-    img.gray = loadGray(job.images_dir / name);
-    if (!camera) {
-      camera = resolveCamera(job.camera, job.images_dir, img.gray.size());
-      if (camera) {
-        summary.camera_source =
-            job.camera ? job.camera->string() : findCalibration(job.images_dir)->string();
-      } else {
-        camera = assumedCamera(img.gray.size());
-        std::ostringstream s;
-        s << "assumed pinhole fx=fy=" << std::setprecision(5) << camera->fx
-          << " (nav_cam focal scaled to the width; pass --camera for real errors)";
-        summary.camera_source = s.str();
-      }
-    }
-    if (img.gray.cols != camera->width || img.gray.rows != camera->height)
-      throw InputError((job.images_dir / name).string() + ": image size differs from the camera");
-    img.camera = *camera;
-    if (yolo) {
-      // A folder of YOLO label files, <stem>.txt per image; no file means no objects.
-      const fs::path labels = *job.detections / (fs::path(name).stem().string() + ".txt");
-      if (fs::exists(labels, dir_ec))
-        img.detections =
-            clipDetections(readYoloLabels(labels, img.gray.size(), classes), img.gray.size(), name);
-    } else if (job.detections) {
-      if (!detections.contains(name))
-        throw InputError(job.detections->string() + ": no entry for image '" + name + "'");
-      img.detections = clipDetections(detections.find(name), img.gray.size(), name);
-    }
-    if (cache.size() > 64) cache.clear();
-    return cache.emplace(name, std::move(img)).first->second;
-  };
-
-  size_t done = 0;
-  for (const auto& [name_a, name_b] : job.pairs) {
-    const TwoViewImage a = load(name_a);
-    const TwoViewImage& b = load(name_b);
-    const TwoViewResult res = runTwoView(a, b, classes, job.options);
-    RelposePairRecord rec;
-    rec.image_a = name_a;
-    rec.image_b = name_b;
-    rec.keypoints_a = static_cast<int>(res.features0.size());
-    rec.keypoints_b = static_cast<int>(res.features1.size());
-    rec.matches = static_cast<int>(res.matches.size());
-    rec.inliers = res.pose.num_inliers;
-    rec.eval.estimated = res.pose.success;
-    rec.ms_features = res.ms_features;
-    rec.ms_matching = res.ms_matching;
-    rec.ms_pose = res.ms_pose;
-    if (poses) {
-      const auto Ta = poses->find(name_a), Tb = poses->find(name_b);
-      if (!Ta || !Tb)
-        throw InputError(poses->source() + ": no pose for image '" + (Ta ? name_b : name_a) + "'");
-      rec.has_groundtruth = true;
-      rec.eval = evaluateTwoView(res, b.camera, relativePose(*Ta, *Tb), job.options);
-    }
-    if (job.draw) {
-      const cv::Mat canvas = drawMatches(a.gray, res.features0.keypoints, a.detections, b.gray,
-                                         res.features1.keypoints, b.detections, res.matches,
-                                         res.pose.inliers, classes);
-      writeImageAtomic(job.out_dir / "draw" / (sanitize(name_a) + "__" + sanitize(name_b) + ".png"),
-                       canvas);
-    }
-    summary.records.push_back(rec);
-    if (progress) progress(++done, job.pairs.size());
+    img.gray = loadGray(job_.images_dir / name);
+    if (!camera_) camera_ = jobCamera(img.gray.size());
+    if (img.gray.cols != camera_->width || img.gray.rows != camera_->height)
+      throw InputError((job_.images_dir / name).string() + ": image size differs from the camera");
+    img.camera = *camera_;
+    img.detections = detectionsOf(name, img.gray.size());
+    if (cache_.size() > 64) cache_.clear();
+    return cache_.emplace(name, std::move(img)).first->second;
   }
 
+ private:
+  // The job's camera file, else one found beside the images, else a pinhole assumed from the
+  // size (summary.camera_source says which).
+  Camera jobCamera(cv::Size size) {
+    if (auto cam = resolveCamera(job_.camera, job_.images_dir, size)) {
+      summary_.camera_source =
+          job_.camera ? job_.camera->string() : findCalibration(job_.images_dir)->string();
+      return *cam;
+    }
+    const Camera cam = assumedCamera(size);
+    std::ostringstream s;
+    s << "assumed pinhole fx=fy=" << std::setprecision(5) << cam.fx
+      << " (nav_cam focal scaled to the width; pass --camera for real errors)";
+    summary_.camera_source = s.str();
+    return cam;
+  }
+
+  std::vector<Detection> detectionsOf(const std::string& name, cv::Size size) const {
+    if (det_.yolo) {
+      // A folder of YOLO label files, <stem>.txt per image; no file means no objects.
+      const fs::path labels = *job_.detections / (fs::path(name).stem().string() + ".txt");
+      std::error_code ec;
+      if (!fs::exists(labels, ec)) return {};
+      return clipDetections(readYoloLabels(labels, size, det_.classes), size, name);
+    }
+    if (!job_.detections) return {};
+    if (!det_.detections.contains(name))
+      throw InputError(job_.detections->string() + ": no entry for image '" + name + "'");
+    return clipDetections(det_.detections.find(name), size, name);
+  }
+
+  const RelposeJob& job_;
+  const JobDetections& det_;
+  RelposeSummary& summary_;
+  std::map<std::string, TwoViewImage> cache_;
+  std::optional<Camera> camera_;
+};
+
+RelposePairRecord pairRecord(const std::string& name_a, const std::string& name_b,
+                             const TwoViewResult& res) {
+  RelposePairRecord rec;
+  rec.image_a = name_a;
+  rec.image_b = name_b;
+  rec.keypoints_a = static_cast<int>(res.features0.size());
+  rec.keypoints_b = static_cast<int>(res.features1.size());
+  rec.matches = static_cast<int>(res.matches.size());
+  rec.inliers = res.pose.num_inliers;
+  rec.eval.estimated = res.pose.success;
+  rec.ms_features = res.ms_features;
+  rec.ms_matching = res.ms_matching;
+  rec.ms_pose = res.ms_pose;
+  return rec;
+}
+
+void drawPair(const RelposeJob& job, const TwoViewImage& a, const TwoViewImage& b,
+              const std::string& name_a, const std::string& name_b, const TwoViewResult& res,
+              const ClassSet& classes) {
+  const cv::Mat canvas =
+      drawMatches(a.gray, res.features0.keypoints, a.detections, b.gray, res.features1.keypoints,
+                  b.detections, res.matches, res.pose.inliers, classes);
+  writeImageAtomic(job.out_dir / "draw" / (sanitize(name_a) + "__" + sanitize(name_b) + ".png"),
+                   canvas);
+}
+
+// Means over the pairs, and (with ground truth) the statistics of translation and
+// rotation-only pairs.
+void summarizeRecords(RelposeSummary& summary) {
   std::vector<double> m, inl;
   for (const auto& r : summary.records) {
     m.push_back(r.matches);
@@ -288,11 +304,47 @@ RelposeSummary runRelposeJob(const RelposeJob& job,
   }
   summary.mean_matches = ErrorStats::of(m).mean;
   summary.mean_inliers = ErrorStats::of(inl).mean;
-  summary.has_groundtruth = poses.has_value();
   if (summary.has_groundtruth) {
     summary.translation = groupStats(summary.records, false);
     summary.rotation_only = groupStats(summary.records, true);
   }
+}
+
+}  // namespace
+
+RelposeSummary runRelposeJob(const RelposeJob& job,
+                             const std::function<void(size_t, size_t)>& progress) {
+  job.options.Check();
+  if (job.pairs.empty()) throw InputError("relpose: no pairs given");
+  std::error_code ec;
+  if (!fs::is_directory(job.images_dir, ec))
+    throw InputError(job.images_dir.string() + ": no such image folder");
+  const JobDetections det = loadJobDetections(job);
+  std::optional<PoseLookup> poses;
+  if (job.poses) poses.emplace(pairPoses(*job.poses, job.images_dir));
+
+  RelposeSummary summary;
+  summary.mode = twoViewModeName(job.options.mode);
+  PairImages images(job, det, summary);
+  size_t done = 0;
+  for (const auto& [name_a, name_b] : job.pairs) {
+    const TwoViewImage a = images.load(name_a);
+    const TwoViewImage& b = images.load(name_b);
+    const TwoViewResult res = runTwoView(a, b, det.classes, job.options);
+    RelposePairRecord rec = pairRecord(name_a, name_b, res);
+    if (poses) {
+      const auto Ta = poses->find(name_a), Tb = poses->find(name_b);
+      if (!Ta || !Tb)
+        throw InputError(poses->source() + ": no pose for image '" + (Ta ? name_b : name_a) + "'");
+      rec.has_groundtruth = true;
+      rec.eval = evaluateTwoView(res, b.camera, relativePose(*Ta, *Tb), job.options);
+    }
+    if (job.draw) drawPair(job, a, b, name_a, name_b, res, det.classes);
+    summary.records.push_back(rec);
+    if (progress) progress(++done, job.pairs.size());
+  }
+  summary.has_groundtruth = poses.has_value();
+  summarizeRecords(summary);
   writeFileAtomic(job.out_dir / "pairs.csv", summary.toCsv());
   writeFileAtomic(job.out_dir / "summary.json", summary.toJson().dump(2) + "\n");
   return summary;

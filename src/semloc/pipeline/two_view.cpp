@@ -52,52 +52,44 @@ void keepLabelled(Features& f, std::vector<LabelSet>& labels) {
   labels = std::move(kept);
 }
 
-}  // namespace
+// Features of one image: the `pre` mode detects inside the union of its boxes (and drops
+// keypoints that drifted out of every box); the others use the image's whole-image features
+// when given, else extract them.
+void twoViewFeatures(const TwoViewImage& img, const FeatureExtractor& extractor, bool masked,
+                     uint64_t class_filter, Features& features, std::vector<LabelSet>& labels) {
+  const cv::Mat mask =
+      masked ? maskFromDetections(img.detections, img.gray.size(), class_filter) : cv::Mat();
+  features = !masked && img.unmasked ? *img.unmasked : extractor.extract(img.gray, mask);
+  labels = labelKeypoints(features.keypoints, img.detections, class_filter);
+  if (masked) keepLabelled(features, labels);
+}
 
-TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const ClassSet& classes,
-                         const TwoViewOptions& options) {
-  options.Check();
-  const uint64_t class_filter = options.static_only ? classes.staticMask() : classes.allMask();
-  const auto extractor = createExtractor(options.extractor);
-  TwoViewResult r;
-
-  Stopwatch timer;
-  const bool masked = options.mode == TwoViewMode::kPre;
-  const cv::Mat mask_a =
-      masked ? maskFromDetections(a.detections, a.gray.size(), class_filter) : cv::Mat();
-  const cv::Mat mask_b =
-      masked ? maskFromDetections(b.detections, b.gray.size(), class_filter) : cv::Mat();
-  r.features0 = !masked && a.unmasked ? *a.unmasked : extractor->extract(a.gray, mask_a);
-  r.features1 = !masked && b.unmasked ? *b.unmasked : extractor->extract(b.gray, mask_b);
-  r.labels0 = labelKeypoints(r.features0.keypoints, a.detections, class_filter);
-  r.labels1 = labelKeypoints(r.features1.keypoints, b.detections, class_filter);
-  if (masked) {
-    keepLabelled(r.features0, r.labels0);
-    keepLabelled(r.features1, r.labels1);
-  }
-  r.ms_features = timer.lapMs();
-
-  // SURF's Laplacian signs: only same-sign pairs are candidates (MatcherOptions::laplacian_sign).
+// The mode's matches: plain (baseline), within each class (pre), or class-consistent after
+// matching (post). SURF's Laplacian signs: only same-sign pairs are candidates
+// (MatcherOptions::laplacian_sign).
+std::vector<cv::DMatch> twoViewMatches(const TwoViewResult& r, uint64_t class_filter,
+                                       const TwoViewOptions& options) {
   const auto signs0 = laplacianSigns(r.features0.keypoints, options.extractor.name);
   const auto signs1 = laplacianSigns(r.features1.keypoints, options.extractor.name);
   switch (options.mode) {
     case TwoViewMode::kBaseline:
-      r.matches = matchDescriptors(r.features0.descriptors, signs0, r.features1.descriptors, signs1,
-                                   r.features0.norm, options.matcher);
-      break;
+      return matchDescriptors(r.features0.descriptors, signs0, r.features1.descriptors, signs1,
+                              r.features0.norm, options.matcher);
     case TwoViewMode::kPre:
-      r.matches = matchWithinClasses(r.features0, r.labels0, r.features1, r.labels1, class_filter,
-                                     options.matcher, signs0, signs1);
-      break;
+      return matchWithinClasses(r.features0, r.labels0, r.features1, r.labels1, class_filter,
+                                options.matcher, signs0, signs1);
     case TwoViewMode::kPost:
-      r.matches = filterClassConsistent(
+      return filterClassConsistent(
           matchDescriptors(r.features0.descriptors, signs0, r.features1.descriptors, signs1,
                            r.features0.norm, options.matcher),
           r.labels0, r.labels1);
-      break;
   }
-  r.ms_matching = timer.lapMs();
+  return {};
+}
 
+// The matches as normalised coordinates, then the five-point relative pose.
+void twoViewPose(const TwoViewImage& a, const TwoViewImage& b, const TwoViewOptions& options,
+                 TwoViewResult& r) {
   r.x0.reserve(r.matches.size());
   r.x1.reserve(r.matches.size());
   for (const auto& m : r.matches) {
@@ -108,6 +100,24 @@ TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const Cla
   }
   const double focal = 0.5 * (a.camera.meanFocal() + b.camera.meanFocal());
   r.pose = estimateRelativePose(r.x0, r.x1, focal, options.pose);
+}
+
+}  // namespace
+
+TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const ClassSet& classes,
+                         const TwoViewOptions& options) {
+  options.Check();
+  const uint64_t class_filter = options.static_only ? classes.staticMask() : classes.allMask();
+  const auto extractor = createExtractor(options.extractor);
+  const bool masked = options.mode == TwoViewMode::kPre;
+  TwoViewResult r;
+  Stopwatch timer;
+  twoViewFeatures(a, *extractor, masked, class_filter, r.features0, r.labels0);
+  twoViewFeatures(b, *extractor, masked, class_filter, r.features1, r.labels1);
+  r.ms_features = timer.lapMs();
+  r.matches = twoViewMatches(r, class_filter, options);
+  r.ms_matching = timer.lapMs();
+  twoViewPose(a, b, options, r);
   r.ms_pose = timer.ms();
   return r;
 }
