@@ -66,14 +66,12 @@ void runBuild(const BuildArgs& a) {
 
 }  // namespace
 
-void registerMap(CLI::App& app) {
-  auto* map_cmd = app.add_subcommand("map", "Sparse maps: build, info, prune");
-  map_cmd->require_subcommand(1);
+namespace {
 
-  auto b = std::make_shared<BuildArgs>();
+// map build's inputs, extractor and seeds; returns the extractor options' finishing step.
+std::function<void()> addBuildInputs(CLI::App* build, BuildArgs& args) {
+  BuildArgs* b = &args;
   MapBuildOptions& o = b->o;
-  auto* build =
-      map_cmd->add_subcommand("build", "Build a sparse map from a sequence with known poses");
   build
       ->add_option(
           "SEQUENCE_DIR", b->src.dir,
@@ -86,8 +84,8 @@ void registerMap(CLI::App& app) {
           "all | static (features detected only inside static-class boxes; static landmarks)")
       ->check(CLI::IsMember({"all", "static"}))
       ->capture_default_str();
-  const auto finish_extractor = addExtractorOptions(
-      build, o.extractor.name, o.extractor.dynamic_min, o.extractor.dynamic_max);
+  auto finish_extractor = addExtractorOptions(build, o.extractor.name, o.extractor.dynamic_min,
+                                              o.extractor.dynamic_max);
   build
       ->add_option("--max-features", o.extractor.max_features,
                    "Keep the N best keypoints (0 = extractor default)")
@@ -109,6 +107,13 @@ void registerMap(CLI::App& app) {
       "CM,DEG: perturb the survey poses (per axis, seeded)");
   addSeedOption(build, {&o.seed, &o.matcher.seed, &o.vocabulary.seed},
                 "Seed of every random choice");
+  return finish_extractor;
+}
+
+// map build's vocabulary, matching, triangulation, keyframe and bundle-adjustment settings.
+void addBuildTuning(CLI::App* build, BuildArgs& args) {
+  BuildArgs* b = &args;
+  MapBuildOptions& o = b->o;
   build->add_option("--vocabulary", b->vocabulary,
                     "Vocabulary file to use instead of training one");
   build->add_option("--branching", o.vocabulary.branching, "Vocabulary branching")
@@ -148,6 +153,14 @@ void registerMap(CLI::App& app) {
   build->add_option("--loss", o.bundle.loss, "Bundle adjustment loss: none | huber | cauchy")
       ->check(CLI::IsMember({"none", "huber", "cauchy"}))
       ->capture_default_str();
+}
+
+void registerMapBuild(CLI::App* map_cmd) {
+  auto b = std::make_shared<BuildArgs>();
+  auto* build =
+      map_cmd->add_subcommand("build", "Build a sparse map from a sequence with known poses");
+  const auto finish_extractor = addBuildInputs(build, *b);
+  addBuildTuning(build, *b);
   build->add_option("--log", b->log, "Build log JSON (default MAP.log.json)");
   build->callback([b, finish_extractor] {
     finish_extractor();
@@ -155,7 +168,9 @@ void registerMap(CLI::App& app) {
     if (b->o.bundle.refine_poses && b->o.bundle.loss == "none") b->o.bundle.loss = "huber";
     runBuild(*b);
   });
+}
 
+void registerMapInfo(CLI::App* map_cmd) {
   auto info_path = std::make_shared<std::string>();
   auto info_json = std::make_shared<bool>(false);
   auto* info = map_cmd->add_subcommand("info", "Frames, landmarks, classes and bytes of a map");
@@ -169,7 +184,9 @@ void registerMap(CLI::App& app) {
       std::cout << *info_path << "\n" << mapInfoText(m);
     }
   });
+}
 
+void registerMapPrune(CLI::App* map_cmd) {
   struct PruneArgs {
     std::string in, out, keep = "static";
   };
@@ -190,7 +207,9 @@ void registerMap(CLI::App& app) {
               << " landmarks; wrote " << p->out << " (" << std::filesystem::file_size(p->out)
               << " bytes)\n";
   });
+}
 
+void registerVocabTrain(CLI::App& app) {
   struct VocabArgs {
     std::string map, out;
     VocabularyOptions o;
@@ -214,6 +233,17 @@ void registerMap(CLI::App& app) {
     std::cout << "vocabulary of " << t.numWords() << " words from " << t.trainingDescriptors()
               << " descriptors; wrote " << v->out << "\n";
   });
+}
+
+}  // namespace
+
+void registerMap(CLI::App& app) {
+  auto* map_cmd = app.add_subcommand("map", "Sparse maps: build, info, prune");
+  map_cmd->require_subcommand(1);
+  registerMapBuild(map_cmd);
+  registerMapInfo(map_cmd);
+  registerMapPrune(map_cmd);
+  registerVocabTrain(app);
 }
 
 }  // namespace semloc::cli
