@@ -85,6 +85,10 @@ void registerLocalize(CLI::App& app) {
   cmd->add_option("--neighbourhood-deg", o.neighbourhood_deg,
                   "... and optical axes within this angle (degrees)")
       ->capture_default_str();
+  cmd->add_flag("--per-class-ratio,!--pooled-ratio", o.per_class_ratio,
+                "Semantic modes: ratio test within each class (the paper's), or one pooled over "
+                "every static landmark")
+      ->capture_default_str();
   cmd->add_flag("--essential-check", o.essential_check,
                 "Per candidate: keep only matches consistent with an essential matrix");
   cmd->add_option("--inlier-px", o.ransac.inlier_px, "RANSAC inlier bound (pixels)")

@@ -165,6 +165,51 @@ TEST(MapMatching, MatchToMapAppliesTheClassRule) {
   EXPECT_EQ(no_rule.corrs.size(), 100u);
 }
 
+// The paper's interclass matching: the pooled ratio test (every static landmark) rejects a
+// correct vent match because a light landmark looks almost the same; within the vent class the
+// second neighbour is another vent, far away, and the match is kept.
+TEST(MapMatching, PerClassRatioTestKeepsWhatThePooledOneRejects) {
+  SparseMap map;
+  map.camera = Camera::astrobeeNavCam().scaled(640, 480).pinhole();
+  MapFrame f;
+  f.descriptors = cv::Mat::zeros(3, 64, CV_32F);
+  f.descriptors.at<float>(0, 0) = 1;  // vent landmark: the true match
+  f.descriptors.at<float>(1, 0) = 1;  // light landmark, 0.1 away from the vent's descriptor
+  f.descriptors.at<float>(1, 1) = 0.1f;
+  f.descriptors.at<float>(2, 5) = 1;  // another vent, far away
+  const int classes[3] = {kVent, kLight, kVent};
+  for (int k = 0; k < 3; ++k) {
+    f.keypoints.emplace_back(cv::Point2f(10.f * k, 10), 10.f);
+    f.labels.push_back(bit(classes[k]));
+    f.landmark.push_back(k);
+    Landmark l;
+    l.class_id = classes[k];
+    l.observations.push_back({0, k});
+    map.landmarks.push_back(l);
+  }
+  map.frames.push_back(f);
+  QueryFeatures q;
+  q.features.descriptors = cv::Mat::zeros(1, 64, CV_32F);
+  q.features.descriptors.at<float>(0, 0) = 1;  // 0.1 from the vent, 0.141 from the light
+  q.features.descriptors.at<float>(0, 2) = 0.1f;
+  q.features.keypoints.emplace_back(cv::Point2f(0, 10), 10.f);
+  q.labels = {bit(kVent)};
+  LocalizerOptions o;
+  const MapMatchContext ctx{map, q, o, 0};
+  const uint64_t statik = ClassSet::defaultIss().staticMask();
+  const LandmarkIndex pooled(map, 0, statik, o.matcher);
+  EXPECT_TRUE(
+      matchToMap(ctx, makeQueryMatchSet(q, {0}, true, o.matcher), pooled, {0, 0}).corrs.empty());
+  const auto per_class_index = buildClassLandmarkIndexes(map, statik, o.matcher);
+  ASSERT_EQ(per_class_index[0].class_ids, (std::vector<int>{kVent, kLight}));
+  const QueryMatchSet set = makeQueryMatchSet(q, {0}, true, o.matcher, statik);
+  ASSERT_EQ(set.class_ids, (std::vector<int>{kVent}));
+  const CandidateMatches cm = matchToMapPerClass(ctx, set, per_class_index[0], {0, 0});
+  ASSERT_EQ(cm.corrs.size(), 1u);
+  EXPECT_EQ(cm.corrs[0].landmark, 0);
+  EXPECT_EQ(cm.corrs[0].map_keypoint, 0);
+}
+
 TEST(MapMatching, AggregateTakesEachLandmarkAndKeypointOnce) {
   // Candidate B has more correspondences, so it goes first although retrieved second.
   CandidateMatches a{10, 0, {{0, 100, 10, 0}, {1, 101, 10, 1}}};

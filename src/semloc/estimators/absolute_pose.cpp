@@ -8,6 +8,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
+#include "semloc/estimators/ransac_bound.h"
 #include "semloc/util/error.h"
 #include "semloc/util/random.h"
 
@@ -212,12 +213,8 @@ AbsolutePoseResult estimateAbsolutePose(const std::vector<Eigen::Vector2d>& pixe
     if (count > best.num_inliers) {
       best.num_inliers = count;
       best.T_cam_world = chosen;
-      const double w = static_cast<double>(count) / n;
-      const double p_fail = 1 - w * w * w * w;
-      needed =
-          p_fail <= 0
-              ? 0
-              : static_cast<int>(std::ceil(std::log(1 - options.confidence) / std::log(p_fail)));
+      needed = ransacSamplesNeeded(static_cast<double>(count) / n, 4, options.confidence,
+                                   options.max_iterations);
     }
   }
   if (best.num_inliers < 4) {

@@ -3,7 +3,8 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <cmath>
-#include <random>
+
+#include "semloc/util/random.h"
 
 namespace semloc {
 
@@ -46,11 +47,11 @@ RotationEstimate estimateRotationOnly(const std::vector<Eigen::Vector2d>& x0,
     b0[i] = x0[i].homogeneous().normalized();
     b1[i] = x1[i].homogeneous().normalized();
   }
-  std::mt19937_64 rng(seed);
-  std::uniform_int_distribution<size_t> pick(0, n - 1);
+  Random rng(seed);  // semloc's own draw: the same samples with every standard library
   std::vector<char> inl;
   for (int it = 0; it < max_iterations; ++it) {
-    const size_t i = pick(rng), j = pick(rng);
+    const size_t i = rng.uniformIndex(n);
+    const size_t j = rng.uniformIndex(n);
     if (i == j || b0[i].cross(b0[j]).norm() < 1e-6) continue;
     const Eigen::Matrix3d R = alignBearings({b0[i], b0[j]}, {b1[i], b1[j]});
     const int score = scoreRotation(R, x0, x1, threshold, inl);

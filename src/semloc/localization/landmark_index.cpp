@@ -50,4 +50,21 @@ std::vector<LandmarkIndex> buildLandmarkIndexes(const SparseMap& map,
   return out;
 }
 
+std::vector<ClassLandmarkIndexes> buildClassLandmarkIndexes(const SparseMap& map, uint64_t classes,
+                                                            const MatcherOptions& options) {
+  std::vector<ClassLandmarkIndexes> out(map.frames.size());
+  for (int f = 0; f < static_cast<int>(map.frames.size()); ++f) {
+    uint64_t present = 0;
+    for (const int l : map.frames[f].landmark)
+      if (l >= 0 && map.landmarks[l].class_id >= 0)
+        present |= uint64_t{1} << map.landmarks[l].class_id;
+    for (int c = 0; c < 64; ++c) {
+      if (!((present & classes) >> c & 1u)) continue;
+      out[f].class_ids.push_back(c);
+      out[f].indexes.emplace_back(map, f, uint64_t{1} << c, options);
+    }
+  }
+  return out;
+}
+
 }  // namespace semloc

@@ -31,6 +31,17 @@ class LandmarkIndex {
   std::unique_ptr<FrameMatcher> matcher_;
 };
 
+// The per-class indexes of one frame (per-class ratio test): one LandmarkIndex per class that
+// has landmarks in the frame, in class id order.
+struct ClassLandmarkIndexes {
+  std::vector<int> class_ids;
+  std::vector<LandmarkIndex> indexes;  // indexes[i] holds the landmarks of class_ids[i]
+};
+
+// Per map frame, one index per class of `classes` (a class bit mask) present in the frame.
+std::vector<ClassLandmarkIndexes> buildClassLandmarkIndexes(const SparseMap& map, uint64_t classes,
+                                                            const MatcherOptions& options);
+
 // One LandmarkIndex per map frame.
 std::vector<LandmarkIndex> buildLandmarkIndexes(const SparseMap& map,
                                                 const std::optional<uint64_t>& class_filter,

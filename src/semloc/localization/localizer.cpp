@@ -28,7 +28,9 @@ struct Localizer::Impl {
   ClassMasks classes;
   std::unique_ptr<FeatureExtractor> extractor;
   std::vector<LandmarkIndex> all_landmarks;     // every class (baseline, exclude, fallback)
-  std::vector<LandmarkIndex> static_landmarks;  // static classes (semantic, fallback)
+  std::vector<LandmarkIndex> static_landmarks;  // static classes (semantic, fallback), pooled
+  std::vector<ClassLandmarkIndexes> static_per_class;  // the same, one index per class
+  bool per_class = false;  // the first match set is matched class by class
 
   const std::vector<LandmarkIndex>& firstSetIndexes() const {
     return strategy.static_landmarks ? static_landmarks : all_landmarks;
@@ -80,9 +82,14 @@ LocalizationResult Localizer::localize(const cv::Mat& gray,
 
   const MapMatchContext ctx{map_, query, options_, seed};
   const QueryMatchSet first =
-      makeQueryMatchSet(query, query.primary, mode.static_landmarks, options_.matcher);
-  std::vector<CandidateMatches> matched =
-      matchCandidates(ctx, first, impl_->firstSetIndexes(), candidates);
+      makeQueryMatchSet(query, query.primary, mode.static_landmarks, options_.matcher,
+                        impl_->per_class ? impl_->classes.statik : 0);
+  const CandidateMatcher match_one = [&](const Candidate& c) {
+    if (impl_->per_class)
+      return matchToMapPerClass(ctx, first, impl_->static_per_class[c.frame], c);
+    return matchToMap(ctx, first, impl_->firstSetIndexes()[c.frame], c);
+  };
+  std::vector<CandidateMatches> matched = matchCandidates(ctx, match_one, candidates);
   r.candidates = static_cast<int>(matched.size());
   std::vector<Correspondence2D3D> corrs;
   UsedKeys used;

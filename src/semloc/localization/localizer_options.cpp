@@ -28,6 +28,7 @@ nlohmann::json LocalizerOptions::toJson() const {
           {"ratio", matcher.ratio},
           {"flann_trees", matcher.flann_trees},
           {"flann_checks", matcher.flann_checks},
+          {"per_class_ratio", per_class_ratio},
           {"early_break_landmarks", early_break_landmarks},
           {"neighbourhood_m", neighbourhood_m},
           {"neighbourhood_deg", neighbourhood_deg},

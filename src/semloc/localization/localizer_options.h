@@ -15,6 +15,10 @@ struct LocalizerOptions {
   // 2D-3D matching (matching/FrameMatcher): ratio test, mutual check, FLANN. The map stores no
   // Laplacian signs, so laplacian_sign must stay off here (Check() says so).
   MatcherOptions matcher{.ratio = 0.7, .laplacian_sign = false};
+  // Semantic modes: the paper's interclass matching, the ratio test within each class (the
+  // second-nearest neighbour is a landmark of the same class); false = one ratio test against
+  // every static landmark, then the class rule (semloc before issue 13).
+  bool per_class_ratio = true;
   int early_break_landmarks = 100;  // stop matching candidates after this many landmarks (0 = off)
   // Candidates must lie near the best-scored one (camera centres within this many metres and
   // optical axes within this many degrees): a query is in one place, and far candidates only

@@ -1,6 +1,7 @@
 #include "semloc/localization/map_matching.h"
 
 #include <algorithm>
+#include <map>
 
 #include "semloc/estimators/relative_pose.h"
 #include "semloc/geometry/pose.h"
@@ -51,14 +52,35 @@ void keepEssentialInliers(const MapMatchContext& ctx, CandidateMatches& cm) {
 
 }  // namespace
 
-QueryMatchSet makeQueryMatchSet(const QueryFeatures& query, const std::vector<int>& rows,
-                                bool class_rule, const MatcherOptions& options) {
-  QueryMatchSet set;
-  set.rows = rows;
-  set.descriptors = descriptorRows(query.features, rows);
-  set.class_rule = class_rule;
+namespace {
+
+QueryRows queryRows(const QueryFeatures& query, const std::vector<int>& rows,
+                    const MatcherOptions& options) {
+  QueryRows q;
+  q.rows = rows;
+  q.descriptors = descriptorRows(query.features, rows);
   if (options.mutual && !rows.empty())
-    set.reverse = std::make_unique<FrameMatcher>(set.descriptors, query.features.norm, options);
+    q.reverse = std::make_unique<FrameMatcher>(q.descriptors, query.features.norm, options);
+  return q;
+}
+
+}  // namespace
+
+QueryMatchSet makeQueryMatchSet(const QueryFeatures& query, const std::vector<int>& rows,
+                                bool class_rule, const MatcherOptions& options,
+                                uint64_t per_class_classes) {
+  QueryMatchSet set;
+  set.all = queryRows(query, rows, options);
+  set.class_rule = class_rule;
+  for (int c = 0; c < 64 && class_rule; ++c) {
+    if (!((per_class_classes >> c) & 1u)) continue;
+    std::vector<int> of_class;
+    for (const int q : rows)
+      if (hasLabel(query.labels[q], c)) of_class.push_back(q);
+    if (of_class.empty()) continue;
+    set.class_ids.push_back(c);
+    set.per_class.push_back(queryRows(query, of_class, options));
+  }
   return set;
 }
 
@@ -82,8 +104,8 @@ CandidateMatches matchToMap(const MapMatchContext& ctx, const QueryMatchSet& set
   cm.frame = candidate.frame;
   cm.order = candidate.order;
   const MapFrame& mf = ctx.map.frames[candidate.frame];
-  for (const cv::DMatch& m : index.match(set.descriptors, set.reverse.get())) {
-    const int q = set.rows[m.queryIdx], k = m.trainIdx;
+  for (const cv::DMatch& m : index.match(set.all.descriptors, set.all.reverse.get())) {
+    const int q = set.all.rows[m.queryIdx], k = m.trainIdx;
     const int l = mf.landmark[k];
     if (set.class_rule &&
         !landmarkClassConsistent(ctx.query.labels[q], ctx.map.landmarks[l].class_id))
@@ -94,14 +116,40 @@ CandidateMatches matchToMap(const MapMatchContext& ctx, const QueryMatchSet& set
   return cm;
 }
 
-std::vector<CandidateMatches> matchCandidates(const MapMatchContext& ctx, const QueryMatchSet& set,
-                                              const std::vector<LandmarkIndex>& indexes,
+CandidateMatches matchToMapPerClass(const MapMatchContext& ctx, const QueryMatchSet& set,
+                                    const ClassLandmarkIndexes& index, const Candidate& candidate) {
+  // The closest match of each query keypoint over its classes (ties: the lower class id).
+  std::map<int, cv::DMatch> best;  // query keypoint -> (map keypoint, distance)
+  for (size_t i = 0; i < set.class_ids.size(); ++i) {
+    const auto it = std::find(index.class_ids.begin(), index.class_ids.end(), set.class_ids[i]);
+    if (it == index.class_ids.end()) continue;
+    const LandmarkIndex& li = index.indexes[static_cast<size_t>(it - index.class_ids.begin())];
+    const QueryRows& q = set.per_class[i];
+    for (const cv::DMatch& m : li.match(q.descriptors, q.reverse.get())) {
+      const int query = q.rows[m.queryIdx];
+      const auto found = best.find(query);
+      if (found == best.end() || m.distance < found->second.distance)
+        best[query] = cv::DMatch(query, m.trainIdx, m.distance);
+    }
+  }
+  CandidateMatches cm;
+  cm.frame = candidate.frame;
+  cm.order = candidate.order;
+  const MapFrame& mf = ctx.map.frames[candidate.frame];
+  for (const auto& [query, m] : best)  // in query keypoint order, as matchToMap
+    cm.corrs.push_back({query, mf.landmark[m.trainIdx], candidate.frame, m.trainIdx});
+  if (ctx.options.essential_check && cm.corrs.size() >= 5) keepEssentialInliers(ctx, cm);
+  return cm;
+}
+
+std::vector<CandidateMatches> matchCandidates(const MapMatchContext& ctx,
+                                              const CandidateMatcher& match_one,
                                               const std::vector<Candidate>& candidates) {
   std::vector<CandidateMatches> out;
   std::unordered_set<int> seen;
   const int stop = ctx.options.early_break_landmarks;
   for (const Candidate& c : candidates) {
-    out.push_back(matchToMap(ctx, set, indexes[c.frame], c));
+    out.push_back(match_one(c));
     for (const Correspondence2D3D& m : out.back().corrs) seen.insert(m.landmark);
     if (stop > 0 && static_cast<int>(seen.size()) >= stop) break;
   }

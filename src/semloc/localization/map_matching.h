@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <unordered_set>
@@ -32,15 +33,29 @@ struct Candidate {
   int order = 0;
 };
 
+// Query keypoints with their descriptors (CV_32F for float features) and, for
+// MatcherOptions::mutual, their own matcher.
+struct QueryRows {
+  std::vector<int> rows;  // query keypoint per row
+  cv::Mat descriptors;
+  std::unique_ptr<FrameMatcher> reverse;
+};
+
 // One set of query keypoints to match against the map, with what matching it needs.
 struct QueryMatchSet {
-  std::vector<int> rows;                  // query keypoint per row
-  cv::Mat descriptors;                    // their descriptors (CV_32F for float features)
-  bool class_rule = false;                // keep a match only when landmarkClassConsistent
-  std::unique_ptr<FrameMatcher> reverse;  // the rows' own matcher (MatcherOptions::mutual)
+  QueryRows all;            // every keypoint of the set
+  bool class_rule = false;  // keep a match only when landmarkClassConsistent
+  // Per-class ratio test (LocalizerOptions::per_class_ratio, with the class rule): the set's
+  // keypoints labelled with each class, in class id order (a keypoint in several classes'
+  // boxes is in several).
+  std::vector<int> class_ids;
+  std::vector<QueryRows> per_class;
 };
+// per_class_classes: the classes (bit mask) to split the set by for matchToMapPerClass; 0 =
+// pooled matching only.
 QueryMatchSet makeQueryMatchSet(const QueryFeatures& query, const std::vector<int>& rows,
-                                bool class_rule, const MatcherOptions& options);
+                                bool class_rule, const MatcherOptions& options,
+                                uint64_t per_class_classes = 0);
 
 // Stage 2: the vocabulary tree's best frames for the query descriptors, keeping only those near
 // the best-scored one (LocalizerOptions::neighbourhood_m / _deg), in retrieval order.
@@ -61,10 +76,20 @@ struct MapMatchContext {
 CandidateMatches matchToMap(const MapMatchContext& ctx, const QueryMatchSet& set,
                             const LandmarkIndex& index, const Candidate& candidate);
 
-// matchToMap over candidates in order, stopping once the matches reach
+// Stage 3 with the paper's interclass matching: the set's keypoints of each class against the
+// frame's landmarks of that class only, so that the ratio test's second neighbour is of the
+// same class; a keypoint matched through several classes keeps its closest match. The
+// essential check as in matchToMap.
+CandidateMatches matchToMapPerClass(const MapMatchContext& ctx, const QueryMatchSet& set,
+                                    const ClassLandmarkIndexes& index, const Candidate& candidate);
+
+// A candidate's matching (matchToMap or matchToMapPerClass bound to its indexes).
+using CandidateMatcher = std::function<CandidateMatches(const Candidate&)>;
+
+// The matcher over candidates in order, stopping once the matches reach
 // LocalizerOptions::early_break_landmarks distinct landmarks.
-std::vector<CandidateMatches> matchCandidates(const MapMatchContext& ctx, const QueryMatchSet& set,
-                                              const std::vector<LandmarkIndex>& indexes,
+std::vector<CandidateMatches> matchCandidates(const MapMatchContext& ctx,
+                                              const CandidateMatcher& match_one,
                                               const std::vector<Candidate>& candidates);
 
 // Landmarks and query keypoints already used by aggregated correspondences.

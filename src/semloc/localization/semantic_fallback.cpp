@@ -34,8 +34,10 @@ void semanticFallback(const MapMatchContext& ctx, const std::vector<LandmarkInde
   Stopwatch sw;
   const QueryMatchSet additions =
       makeQueryMatchSet(ctx.query, ctx.query.additions, false, o.matcher);
-  const std::vector<CandidateMatches> more =
-      matchCandidates(ctx, additions, all_landmarks, candidatesOf(matched));
+  const CandidateMatcher match_one = [&](const Candidate& c) {
+    return matchToMap(ctx, additions, all_landmarks[c.frame], c);
+  };
+  const std::vector<CandidateMatches> more = matchCandidates(ctx, match_one, candidatesOf(matched));
   std::vector<Correspondence2D3D> uni = semantic;
   aggregateCorrespondences(more, uni, used);
   result.ms.matching += sw.ms();
