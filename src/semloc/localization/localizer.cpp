@@ -47,7 +47,11 @@ Localizer::Localizer(const SparseMap& map, const LocalizerOptions& options)
   impl_->extractor = createExtractor(map_.extractor);
   if (impl_->strategy.needsAllLandmarks())
     impl_->all_landmarks = buildLandmarkIndexes(map_, std::nullopt, options_.matcher);
-  if (impl_->strategy.needsStaticLandmarks())
+  impl_->per_class = impl_->strategy.static_landmarks && options_.per_class_ratio;
+  if (impl_->per_class)
+    impl_->static_per_class =
+        buildClassLandmarkIndexes(map_, impl_->classes.statik, options_.matcher);
+  else if (impl_->strategy.needsStaticLandmarks())
     impl_->static_landmarks = buildLandmarkIndexes(map_, impl_->classes.statik, options_.matcher);
 }
 
