@@ -123,8 +123,10 @@ void registerEval(CLI::App& app) {
   cmd->add_option("--max-frames", r.max_frames,
                   "--relpose: frames per sequence, evenly spaced (0 = all)")
       ->capture_default_str();
-  cmd->add_flag("--static-only", r.two_view.static_only,
-                "--relpose: pre/post on static classes only (default: all classes)");
+  cmd->add_flag("--static-only,!--all-classes", r.two_view.static_only,
+                "--relpose: pre/post on static classes only (the paper's), or on every detected "
+                "class")
+      ->capture_default_str();
   TrajectoryEvalOptions& t = args->trajectory;
   cmd->add_option_function<std::string>(
          "--align", [&t](const std::string& s) { t.align = alignmentFromName(s); },

@@ -59,7 +59,9 @@ void registerRelpose(CLI::App& app) {
          joinList(twoViewModeNames(), " | "))
       ->check(CLI::IsMember(twoViewModeNames()))
       ->default_str(twoViewModeName(o.mode));
-  cmd->add_flag("--static-only", o.static_only, "pre/post: static classes only");
+  cmd->add_flag("--static-only,!--all-classes", o.static_only,
+                "pre/post: static classes only (the paper's), or every detected class")
+      ->capture_default_str();
   cmd->add_option("--features", o.extractor.name,
                   "Feature extractor: " + joinList(extractorNames(), " | "))
       ->capture_default_str();

@@ -81,15 +81,16 @@ TEST_F(CliRelpose, NanPoseAndBadOptions) {
   EXPECT_FALSE(std::filesystem::exists(tmp / "out" / "summary.json"));
 }
 
-// All three modes end to end on the synthetic pair set with ground truth. With all classes the
-// moved cargo bag's matches are class-consistent (and consistently wrong); restricted to static
-// classes the semantic modes keep only matches on static objects.
+// All three modes end to end on the synthetic pair set with ground truth. With all classes
+// (--all-classes) the moved cargo bag's matches are class-consistent (and consistently wrong);
+// restricted to static classes (the default) the semantic modes keep only matches on static
+// objects.
 TEST_F(CliRelpose, RelposeAllModesOnSyntheticPairs) {
   std::map<std::string, nlohmann::json> summaries;
   for (const std::string mode :
-       {"baseline", "pre", "post", "pre --static-only", "post --static-only"}) {
+       {"baseline", "pre --all-classes", "post --all-classes", "pre", "post --static-only"}) {
     std::string name = mode.substr(0, mode.find(' '));
-    if (mode.find("static") != std::string::npos) name += "_static";
+    if (mode.find("all-classes") == std::string::npos && name != "baseline") name += "_static";
     const auto out = tmp / ("out_" + name);
     const auto r = runCli(
         "relpose --images " + (tmp / "images").string() + " --camera " +

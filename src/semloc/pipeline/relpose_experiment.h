@@ -21,8 +21,8 @@ struct RelposeExperimentOptions {
   std::vector<std::string> sequences;  // empty: every sequence folder except map_survey
   std::vector<TwoViewMode> modes = {TwoViewMode::kBaseline, TwoViewMode::kPre, TwoViewMode::kPost};
   // Matcher, pose, correct-match and accuracy settings; `extractor` and `mode` are replaced by
-  // the map's extractor and each mode in turn. static_only: pre/post on static classes only
-  // (default: all detected classes, as the paper's eight passes).
+  // the map's extractor and each mode in turn. static_only (default): pre/post on the static
+  // classes only, the paper's filter; false: every detected class.
   TwoViewOptions two_view;
   int max_frames = 0;  // per sequence, evenly spaced (first and last kept); 0 = every frame
   int threads = 0;     // TBB workers over frames (0 = all cores); results do not depend on it

@@ -27,7 +27,9 @@ const std::vector<std::string>& twoViewModeNames();        // in TwoViewMode ord
 
 struct TwoViewOptions {
   TwoViewMode mode = TwoViewMode::kBaseline;
-  bool static_only = false;  // pre/post: only static classes (default: all detected classes)
+  // pre/post: only long-term static classes, the paper's filter ("matches within long-term
+  // static objects"); false = every detected class, movable ones included (--all-classes).
+  bool static_only = true;
   ExtractorOptions extractor;
   MatcherOptions matcher;
   RelativePoseOptions pose;
