@@ -70,9 +70,10 @@ QueryMatchSet makeQueryMatchSet(const QueryFeatures& query, const std::vector<in
                                 bool class_rule, const MatcherOptions& options,
                                 uint64_t per_class_classes) {
   QueryMatchSet set;
-  set.all = queryRows(query, rows, options);
   set.class_rule = class_rule;
-  for (int c = 0; c < 64 && class_rule; ++c) {
+  const bool per_class = class_rule && per_class_classes != 0;
+  if (!per_class) set.all = queryRows(query, rows, options);
+  for (int c = 0; c < 64 && per_class; ++c) {
     if (!((per_class_classes >> c) & 1u)) continue;
     std::vector<int> of_class;
     for (const int q : rows)

@@ -43,7 +43,7 @@ struct QueryRows {
 
 // One set of query keypoints to match against the map, with what matching it needs.
 struct QueryMatchSet {
-  QueryRows all;            // every keypoint of the set
+  QueryRows all;            // every keypoint of the set (pooled matching only; empty per class)
   bool class_rule = false;  // keep a match only when landmarkClassConsistent
   // Per-class ratio test (LocalizerOptions::per_class_ratio, with the class rule): the set's
   // keypoints labelled with each class, in class id order (a keypoint in several classes'
@@ -51,8 +51,8 @@ struct QueryMatchSet {
   std::vector<int> class_ids;
   std::vector<QueryRows> per_class;
 };
-// per_class_classes: the classes (bit mask) to split the set by for matchToMapPerClass; 0 =
-// pooled matching only.
+// per_class_classes: the classes (bit mask) to split the set by for matchToMapPerClass, which
+// then is the set's only matcher (`all` is left empty); 0 = pooled matching (matchToMap).
 QueryMatchSet makeQueryMatchSet(const QueryFeatures& query, const std::vector<int>& rows,
                                 bool class_rule, const MatcherOptions& options,
                                 uint64_t per_class_classes = 0);
