@@ -53,6 +53,18 @@ CLI::Option* addPathOption(CLI::App* cmd, const std::string& name,
       name, [&path](const std::string& s) { path = s; }, help);
 }
 
+void addPrePassOptions(CLI::App* cmd, PrePasses& passes, int& budget, const std::string& scope) {
+  cmd->add_option_function<std::string>(
+         "--pre-passes", [&passes](const std::string& p) { passes = prePassesFromName(p); },
+         scope +
+             "pre: one detection pass per class, budget by mask area (per-class), a fixed "
+             "budget per pass (per-class-fixed), or one pass in the union of the boxes")
+      ->check(CLI::IsMember(prePassesNames()))
+      ->default_str(prePassesName(passes));
+  cmd->add_option("--pre-pass-budget", budget, scope + "per-class-fixed: features per pass")
+      ->capture_default_str();
+}
+
 CLI::Option* addSeedOption(CLI::App* cmd, std::initializer_list<uint64_t*> seeds,
                            const std::string& help) {
   const std::vector<uint64_t*> all(seeds);

@@ -127,6 +127,15 @@ void registerEval(CLI::App& app) {
                 "--relpose: pre/post on static classes only (the paper's), or on every detected "
                 "class")
       ->capture_default_str();
+  addPrePassOptions(cmd, r.two_view.pre_passes, r.two_view.pre_pass_budget, "--relpose: ");
+  cmd->add_option_function<std::string>(
+         "--relpose-modes",
+         [&r](const std::string& s) {
+           r.modes.clear();
+           for (const std::string& m : splitList(s)) r.modes.push_back(twoViewModeFromName(m));
+         },
+         "--relpose: comma-separated modes (" + joinList(twoViewModeNames(), ", ") + ")")
+      ->default_str(joinList(twoViewModeNames(), ","));
   TrajectoryEvalOptions& t = args->trajectory;
   cmd->add_option_function<std::string>(
          "--align", [&t](const std::string& s) { t.align = alignmentFromName(s); },

@@ -89,6 +89,10 @@ void registerLocalize(CLI::App& app) {
                 "Semantic modes: ratio test within each class (the paper's), or one pooled over "
                 "every static landmark")
       ->capture_default_str();
+  cmd->add_flag("--movable-landmarks,!--non-movable-landmarks", o.movable_landmarks,
+                "exclude-movable and the fallback's additions: match every landmark, or only "
+                "landmarks of no movable class (the default)")
+      ->capture_default_str();
   cmd->add_flag("--essential-check", o.essential_check,
                 "Per candidate: keep only matches consistent with an essential matrix");
   cmd->add_option("--inlier-px", o.ransac.inlier_px, "RANSAC inlier bound (pixels)")

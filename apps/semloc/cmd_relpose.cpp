@@ -62,6 +62,7 @@ void registerRelpose(CLI::App& app) {
   cmd->add_flag("--static-only,!--all-classes", o.static_only,
                 "pre/post: static classes only (the paper's), or every detected class")
       ->capture_default_str();
+  addPrePassOptions(cmd, o.pre_passes, o.pre_pass_budget);
   cmd->add_option("--features", o.extractor.name,
                   "Feature extractor: " + joinList(extractorNames(), " | "))
       ->capture_default_str();

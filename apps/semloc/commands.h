@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "semloc/pipeline/class_passes.h"
+
 namespace semloc::cli {
 
 // Each subcommand file registers its subcommand; the callback it installs does the work and
@@ -39,6 +41,11 @@ std::string joinList(const std::vector<std::string>& items, const std::string& s
 // run without one. Call the returned function in the subcommand's callback before using them.
 std::function<void()> addExtractorOptions(CLI::App* cmd, std::string& name, int& dynamic_min,
                                           int& dynamic_max);
+
+// Binds --pre-passes and --pre-pass-budget to the pre mode's class passes (TwoViewOptions);
+// `scope` prefixes the help texts (e.g. "--relpose: ").
+void addPrePassOptions(CLI::App* cmd, semloc::PrePasses& passes, int& budget,
+                       const std::string& scope = "");
 
 // Binds an optional path option (unset unless given).
 CLI::Option* addPathOption(CLI::App* cmd, const std::string& name,

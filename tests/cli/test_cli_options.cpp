@@ -10,6 +10,7 @@
 #include "semloc/localization/localizer.h"
 #include "semloc/map/map_builder.h"
 #include "semloc/pipeline/demo.h"
+#include "semloc/pipeline/two_view.h"
 #include "support/cli.h"
 #include "support/synthetic_pairs.h"
 #include "support/test_paths.h"
@@ -75,6 +76,25 @@ TEST(CliOptions, HelpShowsTheLibraryDefaults) {
   EXPECT_EQ(shownDefault(d.output, "--seed"), std::to_string(dd.seed));
   EXPECT_EQ(shownDefault(d.output, "--features"), dd.features);
   EXPECT_EQ(shownDefault(d.output, "--dynamic"), dynamicRangeText(dd.dynamic_min, dd.dynamic_max));
+}
+
+// The pre mode's class passes: the library's default in both subcommands, a bad rule is exit 2.
+TEST(CliOptions, PrePassesBoundToTwoViewOptions) {
+  const TwoViewOptions tv;
+  for (const std::string cmd : {"relpose", "eval"}) {
+    const auto h = runCli(cmd + " --help");
+    ASSERT_EQ(h.code, 0) << h.output;
+    EXPECT_EQ(shownDefault(h.output, "--pre-passes"), prePassesName(tv.pre_passes)) << h.output;
+    EXPECT_EQ(shownDefault(h.output, "--pre-pass-budget"), std::to_string(tv.pre_pass_budget));
+    const auto r = runCli(cmd + " --pre-passes per-box");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("per-box"), std::string::npos) << r.output;
+  }
+  const auto l = runCli("localize --help");
+  EXPECT_NE(l.output.find("--movable-landmarks"), std::string::npos) << l.output;
+  const auto m = runCli("eval --relpose --relpose-modes baseline,sideways");
+  EXPECT_EQ(m.code, 2) << m.output;
+  EXPECT_NE(m.output.find("sideways"), std::string::npos) << m.output;
 }
 
 // --dynamic is `off` or MIN:MAX with 0 < MIN <= MAX, the same for every subcommand.

@@ -43,12 +43,18 @@ TEST(LocalizationHeavyChanges, BaselineIsConfidentlyWrongAndSemanticModesLessSo)
   // Frames the changed scene fools: localized with inliers >= the minimum, yet > 0.3 m off
   // (7 of 10 when written, mostly ~180 deg: the opposite wall's look-alike objects).
   EXPECT_GE(base.confidently_wrong, 4);
-  // Every semantic mode is fooled less often (1-2 frames when written).
-  for (LocalizationMode mode : {LocalizationMode::kSemantic, LocalizationMode::kSemanticFallback,
-                                LocalizationMode::kExcludeMovable}) {
+  // Every semantic mode is fooled less often (0-1 frames when written), and localizes at least
+  // about half of the frames it did when written (issue 13): semantic 3, semantic-fallback 5,
+  // exclude-movable 4 of 10 within the bounds. A mode that localizes nothing must fail here.
+  const std::vector<std::pair<LocalizationMode, double>> min_success = {
+      {LocalizationMode::kSemantic, 0.15},
+      {LocalizationMode::kSemanticFallback, 0.25},
+      {LocalizationMode::kExcludeMovable, 0.2}};
+  for (const auto& [mode, min_rate] : min_success) {
     const LocalizationSummary s = runMode(mode);
     SCOPED_TRACE(localizationModeName(mode) + ": " + s.toText());
     EXPECT_LT(s.confidently_wrong, base.confidently_wrong);
+    EXPECT_GE(s.success_rate, min_rate);
   }
 }
 

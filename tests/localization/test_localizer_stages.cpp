@@ -27,7 +27,7 @@ TEST(ModeStrategy, EachModeDecidedOnce) {
   const ModeStrategy b = modeStrategy(LocalizationMode::kBaseline);
   EXPECT_EQ(b.mask, ModeStrategy::Mask::kWholeImage);
   EXPECT_EQ(b.primary, ModeStrategy::Primary::kAll);
-  EXPECT_FALSE(b.static_landmarks || b.fallback);
+  EXPECT_FALSE(b.static_landmarks || b.fallback || b.non_movable_landmarks);
   EXPECT_TRUE(b.needsAllLandmarks());
   EXPECT_FALSE(b.needsStaticLandmarks());
   EXPECT_EQ(b.match_set, "all");
@@ -42,11 +42,13 @@ TEST(ModeStrategy, EachModeDecidedOnce) {
   const ModeStrategy f = modeStrategy(LocalizationMode::kSemanticFallback);
   EXPECT_TRUE(f.static_landmarks && f.fallback);
   EXPECT_TRUE(f.needsAllLandmarks() && f.needsStaticLandmarks());
+  EXPECT_TRUE(f.non_movable_landmarks);  // the additions never match a movable landmark
 
   const ModeStrategy e = modeStrategy(LocalizationMode::kExcludeMovable);
   EXPECT_EQ(e.mask, ModeStrategy::Mask::kOutsideMovable);
   EXPECT_EQ(e.primary, ModeStrategy::Primary::kNotMovable);
   EXPECT_EQ(e.match_set, "non-movable");
+  EXPECT_TRUE(e.non_movable_landmarks);
 
   for (const std::string& name : localizationModeNames())
     EXPECT_EQ(localizationModeName(localizationModeFromName(name)), name);
@@ -143,6 +145,12 @@ TEST(LandmarkIndex, MatchesLandmarkKeypointsOfTheFilteredClasses) {
     EXPECT_EQ(m.queryIdx, m.trainIdx);
     EXPECT_EQ(map.landmarks[map.frames[0].landmark[m.trainIdx]].class_id, kVent);
   }
+  // Excluding a class keeps the others and the unlabelled landmarks (exclude-movable's index).
+  const LandmarkIndex no_lights(map, 0, std::nullopt, mo, bit(kLight));
+  const auto m_no_lights = no_lights.match(query);
+  ASSERT_EQ(m_no_lights.size(), 67u);  // 100 landmarks less the 33 lights (1, 4, ..., 97)
+  for (const cv::DMatch& m : m_no_lights)
+    EXPECT_NE(map.landmarks[map.frames[0].landmark[m.trainIdx]].class_id, kLight);
   EXPECT_TRUE(LandmarkIndex(map, 0, bit(kBag), mo).empty());
   EXPECT_TRUE(LandmarkIndex(map, 0, bit(kBag), mo).match(query).empty());
 }

@@ -2,9 +2,11 @@
 // iva_kibo_trans, default detections, the default 200-frame survey as the map: >= 95% of frames
 // within 0.3 m and 5 deg in `baseline` and in `semantic-fallback`, median position error < 3 cm
 // and median rotation error < 0.5 deg. Fewer query frames than the demo (cost), same scene.
+// Issue 13: `semantic` with the ground-truth boxes (detections_gt.json) on the same scene.
 #include <gtest/gtest.h>
 
 #include "semloc/localization/sequence_localizer.h"
+#include "semloc/semantic/detections.h"
 #include "support/synth_map_fixture.h"
 #include "support/test_paths.h"
 
@@ -41,6 +43,24 @@ TEST(LocalizationNoChanges, BaselineAndSemanticFallbackMeetTheAccuracyCheck) {
       EXPECT_GE(s.success_rate, 0.95);
       EXPECT_LT(s.median_error_m, 0.03);
       EXPECT_LT(s.median_error_deg, 0.5);
+    }
+  }
+  // One fixture per test process: the semantic check shares this test.
+  LocalizerOptions o;
+  o.mode = LocalizationMode::kSemantic;
+  const Localizer loc(noChange().map, o);
+  for (const auto& q : noChange().queries) {
+    const DetectionSet gt = loadDetections(noChange().dir / q.name / "detections_gt.json");
+    const LocalizationSummary s = summarize(localizeSequence(loc, q, &gt, 0));
+    SCOPED_TRACE("semantic (ground-truth boxes) on " + q.name + ": " + s.toText());
+    ASSERT_EQ(s.with_groundtruth, kQueryFrames);
+    // When written (generator version 1, after issue 13's items 1-6): td_yaw 5 of 10 within the
+    // bounds, 0 confidently wrong. iva_kibo_trans 0 of 10: all 6 frames it localizes are ~180 deg
+    // off, the opposite wall's look-alike vents and lights (every light panel is pixel-identical
+    // in version 1, issue 12), so there is nothing to assert there yet.
+    if (q.name == "td_yaw") {
+      EXPECT_GE(s.success_rate, 0.3);
+      EXPECT_LE(s.confidently_wrong, 1);
     }
   }
 }

@@ -86,6 +86,20 @@ TEST(RelposeExperiment, BaselineEstimatesAccuratelyWithAnyThreadCount) {
   EXPECT_GE(b->estimated_rate, 0.75);
   EXPECT_LT(b->mean_rotation_deg, 3.0);
   EXPECT_GT(b->mean_correct_ratio, 0.5);
+  // pre and post (static classes) on the same pairs. When written: both estimate 4 of 4, with
+  // correct-match ratios 0.94 / 1.0, 30 / 23 matches per pair and mean rotation errors of
+  // 4.0 / 4.9 deg (fewer, more clustered matches than the baseline's).
+  for (const char* mode : {"pre", "post"}) {
+    const RelposeModeStats* s = ex.find("td_yaw", mode);
+    ASSERT_NE(s, nullptr);
+    SCOPED_TRACE(s->toJson().dump());
+    EXPECT_EQ(s->pairs, kQueryFrames);
+    EXPECT_GE(s->estimated_rate, 0.75);
+    EXPECT_GT(s->mean_correct_ratio, 0.8);
+    EXPECT_GE(s->mean_matches, 15);
+    EXPECT_LT(s->mean_rotation_deg, 8.0);
+    EXPECT_LT(s->median_all_rotation_deg, 8.0);
+  }
   // The pooled row equals the only sequence's.
   const RelposeModeStats* all = ex.find("all", "baseline");
   ASSERT_NE(all, nullptr);
@@ -93,15 +107,18 @@ TEST(RelposeExperiment, BaselineEstimatesAccuratelyWithAnyThreadCount) {
   EXPECT_EQ(all->mean_rotation_deg, b->mean_rotation_deg);
 
   const auto tables = ex.tables();
-  ASSERT_EQ(tables.size(), 3u);
+  ASSERT_EQ(tables.size(), 4u);
   EXPECT_EQ(tables[0].row_names, (std::vector<std::string>{"td_yaw", "all"}));
   EXPECT_EQ(tables[0].columnLabel(0), "error t (deg): baseline");
   EXPECT_EQ(tables[0].columnLabel(5), "error R (deg): post");
   EXPECT_EQ(tables[0].cells[0][3].value, b->mean_rotation_deg);
-  EXPECT_EQ(tables[1].cells[0][3].value, b->estimated_rate);
-  EXPECT_EQ(tables[1].cells[0][0].value, b->mean_correct_ratio);
-  EXPECT_EQ(tables[2].columns.back(), "pairs");
-  EXPECT_EQ(tables[2].cells[0].back().value, b->rotation_only_pairs);
+  EXPECT_EQ(tables[1].columnLabel(0), "median t, all pairs (deg): baseline");
+  EXPECT_EQ(tables[1].cells[0][0].value, b->median_all_heading_deg);
+  EXPECT_EQ(tables[1].cells[0][3].value, b->median_all_rotation_deg);
+  EXPECT_EQ(tables[2].cells[0][3].value, b->estimated_rate);
+  EXPECT_EQ(tables[2].cells[0][0].value, b->mean_correct_ratio);
+  EXPECT_EQ(tables[3].columns.back(), "pairs");
+  EXPECT_EQ(tables[3].cells[0].back().value, b->rotation_only_pairs);
   // Best marks: within each group of three, the best is marked (ties: all equal ones).
   for (const Table& t : tables)
     for (size_t g = 0; g + 3 <= 6; g += 3) {
@@ -134,7 +151,7 @@ TEST(RelposeExperiment, FilesCommandLineAndBadInput) {
     EXPECT_TRUE(fs::exists(tmp / "out" / f)) << f;
   const auto j = nlohmann::json::parse(readFile(tmp / "out" / "relpose.json"));
   EXPECT_EQ(j["stats"].size(), 2u);  // td_yaw and all, one mode
-  EXPECT_EQ(j["tables"].size(), 3u);
+  EXPECT_EQ(j["tables"].size(), 4u);
   EXPECT_GT(j["timing"]["mean_ms_per_pair"].get<double>(), 0);
   const std::string pairs = readFile(tmp / "out" / "relpose_pairs.csv");
   EXPECT_EQ(pairs.rfind("sequence,query,map_frame,retrieval_score,mode,", 0), 0u) << pairs;

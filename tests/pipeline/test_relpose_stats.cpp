@@ -37,6 +37,10 @@ TEST(RelposeGroupStats, ErrorsOverEstimatedPairsRatiosOverAll) {
   EXPECT_DOUBLE_EQ(g.mean_heading_deg, 7.0);
   EXPECT_DOUBLE_EQ(g.median_heading_deg, 7.0);
   EXPECT_DOUBLE_EQ(g.mean_correct_ratio, 0.4375);
+  // Over all pairs, the pair without an estimate counts as the worst error: rotations
+  // {1, 3, 2, 180}, headings {4, 10, 90} (the rotation-only pair has no heading).
+  EXPECT_DOUBLE_EQ(g.median_all_rotation_deg, 2.5);
+  EXPECT_DOUBLE_EQ(g.median_all_heading_deg, 10.0);
 }
 
 TEST(RelposeGroupStats, EmptyGroupIsZeros) {

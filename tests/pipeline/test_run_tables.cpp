@@ -106,7 +106,7 @@ TEST(RunTables, HandMadeTreeGivesExactTables) {
   EXPECT_EQ(e->eval.success_rate, 0.0);
 
   const auto tables = runs.tables();
-  ASSERT_EQ(tables.size(), 4u);
+  ASSERT_EQ(tables.size(), 7u);
   const Table& ape = tables[0];
   EXPECT_EQ(ape.title, "APE (m)");
   EXPECT_EQ(ape.row_names, runs.sequences);
@@ -144,7 +144,21 @@ TEST(RunTables, HandMadeTreeGivesExactTables) {
   EXPECT_EQ(sr.cells[1][1].value, 1.0);
   EXPECT_TRUE(sr.cells[1][1].best);
 
-  const Table& wrong = tables[3];
+  // td_yaw baseline: 3 of 4 frames localized, 2 of them within the bounds.
+  EXPECT_EQ(b->notLocalized(), 1);
+  const Table& share = tables[3];
+  EXPECT_EQ(share.title, "localized share");
+  EXPECT_NEAR(share.cells[0][0].value, 0.75, 1e-12);
+  const Table& among = tables[4];
+  EXPECT_EQ(among.title, "success among localized");
+  EXPECT_NEAR(among.cells[0][0].value, 2.0 / 3.0, 1e-12);
+  // iva_ARtag baseline localized nothing: no success share among localized frames.
+  EXPECT_TRUE(std::isnan(among.cells[1][0].value));
+  EXPECT_EQ(among.cells[1][0].text, "-");
+  const Table& missing = tables[5];
+  EXPECT_EQ(missing.title, "frames not localized");
+  EXPECT_EQ(missing.cells[0][0].value, 1.0);
+  const Table& wrong = tables[6];
   EXPECT_EQ(wrong.cells[0][0].value, 1.0);
   EXPECT_EQ(wrong.cells[1][0].value, 0.0);
   EXPECT_TRUE(wrong.cells[1][0].best && wrong.cells[1][1].best);
@@ -174,7 +188,7 @@ TEST(RunTables, HandMadeTreeGivesExactTables) {
   EXPECT_NE(csv.find("success rate,td_yaw,,semantic,0.75,1\n"), std::string::npos) << csv;
   const auto j = nlohmann::json::parse(readFile(tmp / "results" / "localization.json"));
   EXPECT_EQ(j["runs"].size(), 4u);
-  EXPECT_EQ(j["tables"].size(), 4u);
+  EXPECT_EQ(j["tables"].size(), 7u);
   EXPECT_EQ(j["tables"][2]["rows"][0]["values"][1].get<double>(), 0.75);
   EXPECT_TRUE(j["tables"][0]["rows"][1]["values"][0].is_null());
   EXPECT_EQ(j["runs"][0]["evaluation"]["missing"], 1);

@@ -6,10 +6,12 @@ namespace semloc {
 
 namespace {
 
-bool passes(const SparseMap& map, int landmark, const std::optional<uint64_t>& class_filter) {
+bool passes(const SparseMap& map, int landmark, const std::optional<uint64_t>& class_filter,
+            uint64_t exclude_classes) {
   if (landmark < 0) return false;
-  if (!class_filter) return true;
   const int c = map.landmarks[landmark].class_id;
+  if (c >= 0 && ((exclude_classes >> c) & 1u)) return false;
+  if (!class_filter) return true;
   return c >= 0 && ((*class_filter >> c) & 1u);
 }
 
@@ -21,10 +23,10 @@ int descriptorNorm(const SparseMap& map) {
 
 LandmarkIndex::LandmarkIndex(const SparseMap& map, int frame,
                              const std::optional<uint64_t>& class_filter,
-                             const MatcherOptions& options) {
+                             const MatcherOptions& options, uint64_t exclude_classes) {
   const MapFrame& f = map.frames[frame];
   for (int k = 0; k < static_cast<int>(f.size()); ++k)
-    if (passes(map, f.landmark[k], class_filter)) keypoints_.push_back(k);
+    if (passes(map, f.landmark[k], class_filter, exclude_classes)) keypoints_.push_back(k);
   if (keypoints_.empty()) return;
   cv::Mat d(static_cast<int>(keypoints_.size()), f.descriptors.cols, f.descriptors.type());
   for (size_t i = 0; i < keypoints_.size(); ++i)
@@ -42,11 +44,12 @@ std::vector<cv::DMatch> LandmarkIndex::match(const cv::Mat& query,
 
 std::vector<LandmarkIndex> buildLandmarkIndexes(const SparseMap& map,
                                                 const std::optional<uint64_t>& class_filter,
-                                                const MatcherOptions& options) {
+                                                const MatcherOptions& options,
+                                                uint64_t exclude_classes) {
   std::vector<LandmarkIndex> out;
   out.reserve(map.frames.size());
   for (int f = 0; f < static_cast<int>(map.frames.size()); ++f)
-    out.emplace_back(map, f, class_filter, options);
+    out.emplace_back(map, f, class_filter, options, exclude_classes);
   return out;
 }
 

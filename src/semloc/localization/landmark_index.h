@@ -17,9 +17,10 @@ class LandmarkIndex {
  public:
   LandmarkIndex() = default;
   // class_filter: keep landmarks whose class bit is set (unlabelled landmarks never pass);
-  // nullopt keeps every landmark.
+  // nullopt keeps every landmark. exclude_classes: drop landmarks of these classes (unlabelled
+  // landmarks pass), e.g. the movable classes.
   LandmarkIndex(const SparseMap& map, int frame, const std::optional<uint64_t>& class_filter,
-                const MatcherOptions& options);
+                const MatcherOptions& options, uint64_t exclude_classes = 0);
 
   // Ratio-test matches of the query rows: queryIdx = query row, trainIdx = map keypoint index
   // of the frame, in query row order. `reverse` (options.mutual): the query rows' FrameMatcher.
@@ -42,9 +43,10 @@ struct ClassLandmarkIndexes {
 std::vector<ClassLandmarkIndexes> buildClassLandmarkIndexes(const SparseMap& map, uint64_t classes,
                                                             const MatcherOptions& options);
 
-// One LandmarkIndex per map frame.
+// One LandmarkIndex per map frame (class_filter and exclude_classes as LandmarkIndex's).
 std::vector<LandmarkIndex> buildLandmarkIndexes(const SparseMap& map,
                                                 const std::optional<uint64_t>& class_filter,
-                                                const MatcherOptions& options);
+                                                const MatcherOptions& options,
+                                                uint64_t exclude_classes = 0);
 
 }  // namespace semloc

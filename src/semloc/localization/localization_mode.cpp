@@ -37,6 +37,7 @@ ModeStrategy modeStrategy(LocalizationMode mode) {
     case LocalizationMode::kExcludeMovable:
       s.mask = ModeStrategy::Mask::kOutsideMovable;
       s.primary = ModeStrategy::Primary::kNotMovable;
+      s.non_movable_landmarks = true;
       s.match_set = "non-movable";
       break;
     case LocalizationMode::kSemantic:
@@ -50,6 +51,7 @@ ModeStrategy modeStrategy(LocalizationMode mode) {
       s.primary = ModeStrategy::Primary::kStaticLabelled;
       s.static_landmarks = true;
       s.fallback = true;
+      s.non_movable_landmarks = true;
       s.match_set = "semantic";
       break;
   }

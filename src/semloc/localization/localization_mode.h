@@ -39,6 +39,10 @@ struct ModeStrategy {
   // semantic-fallback: unlabelled keypoints are matched against every landmark and the union
   // replaces the first pose when it has too few inliers or disagrees with it.
   bool fallback = false;
+  // The landmarks that are not matched by class (exclude-movable's, the fallback's additions)
+  // leave out landmarks of movable classes: a moved bag the query's detector misses must not
+  // match its old place (LocalizerOptions::movable_landmarks turns this off).
+  bool non_movable_landmarks = false;
   std::string match_set = "all";  // LocalizationResult::match_set of the first match set
 
   bool needsAllLandmarks() const { return !static_landmarks || fallback; }

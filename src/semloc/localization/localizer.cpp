@@ -27,7 +27,9 @@ struct Localizer::Impl {
   ModeStrategy strategy;
   ClassMasks classes;
   std::unique_ptr<FeatureExtractor> extractor;
-  std::vector<LandmarkIndex> all_landmarks;     // every class (baseline, exclude, fallback)
+  // Every landmark (baseline); for modes with non_movable_landmarks every landmark not of a
+  // movable class (exclude-movable, the fallback's additions).
+  std::vector<LandmarkIndex> all_landmarks;
   std::vector<LandmarkIndex> static_landmarks;  // static classes (semantic, fallback), pooled
   std::vector<ClassLandmarkIndexes> static_per_class;  // the same, one index per class
   bool per_class = false;  // the first match set is matched class by class
@@ -45,8 +47,11 @@ Localizer::Localizer(const SparseMap& map, const LocalizerOptions& options)
   impl_->strategy = modeStrategy(options_.mode);
   impl_->classes = {map_.classes.staticMask(), map_.classes.movableMask()};
   impl_->extractor = createExtractor(map_.extractor);
-  if (impl_->strategy.needsAllLandmarks())
-    impl_->all_landmarks = buildLandmarkIndexes(map_, std::nullopt, options_.matcher);
+  if (impl_->strategy.needsAllLandmarks()) {
+    const bool drop_movable = impl_->strategy.non_movable_landmarks && !options_.movable_landmarks;
+    impl_->all_landmarks = buildLandmarkIndexes(map_, std::nullopt, options_.matcher,
+                                                drop_movable ? impl_->classes.movable : 0);
+  }
   impl_->per_class = impl_->strategy.static_landmarks && options_.per_class_ratio;
   if (impl_->per_class)
     impl_->static_per_class =

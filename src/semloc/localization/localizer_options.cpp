@@ -29,6 +29,7 @@ nlohmann::json LocalizerOptions::toJson() const {
           {"flann_trees", matcher.flann_trees},
           {"flann_checks", matcher.flann_checks},
           {"per_class_ratio", per_class_ratio},
+          {"movable_landmarks", movable_landmarks},
           {"early_break_landmarks", early_break_landmarks},
           {"neighbourhood_m", neighbourhood_m},
           {"neighbourhood_deg", neighbourhood_deg},

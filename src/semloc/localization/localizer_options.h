@@ -19,6 +19,9 @@ struct LocalizerOptions {
   // second-nearest neighbour is a landmark of the same class); false = one ratio test against
   // every static landmark, then the class rule (semloc before issue 13).
   bool per_class_ratio = true;
+  // exclude-movable and semantic-fallback's additions match against landmarks of no movable
+  // class (unlabelled and static ones); true = every landmark (semloc before issue 13 item 4).
+  bool movable_landmarks = false;
   int early_break_landmarks = 100;  // stop matching candidates after this many landmarks (0 = off)
   // Candidates must lie near the best-scored one (camera centres within this many metres and
   // optical axes within this many degrees): a query is in one place, and far candidates only

@@ -204,9 +204,30 @@ void addSummarySection(HtmlReport& rep, const DemoReportInputs& in) {
   }
 }
 
+// The relocalizer's settings that are not the paper's, in words.
+std::string localizerSettingsText(const LocalizerOptions& o) {
+  std::ostringstream s;
+  s << "Relocalizer settings: " << o.candidates << " vocabulary-tree candidates, ratio test "
+    << o.matcher.ratio << (o.per_class_ratio ? " within each class" : " pooled")
+    << " in the semantic modes, RANSAC " << o.ransac.inlier_px << " px, success at "
+    << o.min_inliers << " inliers. ";
+  if (o.neighbourhood_m > 0)
+    s << "Candidates are restricted to the neighbourhood of the best-scored map frame (camera "
+         "centres within "
+      << o.neighbourhood_m << " m, optical axes within " << o.neighbourhood_deg
+      << " deg; not in the paper). ";
+  else
+    s << "Every candidate is matched (no neighbourhood restriction, as the paper and Astrobee). ";
+  s << (o.movable_landmarks ? "exclude-movable and the fallback's additions match every landmark."
+                            : "exclude-movable and the fallback's additions match only landmarks "
+                              "of no movable class.");
+  return s.str();
+}
+
 // Relocalization: success rates, error CDFs and the tables.
 void addLocalizationSection(HtmlReport& rep, const DemoReportInputs& in) {
   rep.addSection("Relocalization against the map");
+  rep.addParagraph(localizerSettingsText(demoLocalizerOptions(0, "baseline")));
   const std::vector<Table> tables = in.runs.tables();
   for (const auto& t : tables)
     if (t.title == "success rate")

@@ -30,10 +30,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-nlohmann::json numberOrNull(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
-}
-
 // Evenly spaced indices into n frames (first and last kept); all when max_frames is 0 or >= n.
 std::vector<size_t> pickFrames(size_t n, int max_frames) {
   std::vector<size_t> out;
@@ -77,6 +73,8 @@ RelposeModeStats computeStats(const std::string& sequence, const std::string& mo
   s.mean_rotation_deg = orNaN(t, t.mean_rotation_deg);
   s.median_heading_deg = orNaN(t, t.median_heading_deg);
   s.median_rotation_deg = orNaN(t, t.median_rotation_deg);
+  s.median_all_heading_deg = t.pairs ? t.median_all_heading_deg : kNaN;
+  s.median_all_rotation_deg = t.pairs ? t.median_all_rotation_deg : kNaN;
   s.mean_correct_ratio = a.mean_correct_ratio;
   s.mean_matches = matches.empty() ? 0.0 : ErrorStats::of(matches).mean;
   s.mean_inliers = inliers.empty() ? 0.0 : ErrorStats::of(inliers).mean;
@@ -117,6 +115,8 @@ nlohmann::json RelposeModeStats::toJson() const {
           {"mean_rotation_deg", numberOrNull(mean_rotation_deg)},
           {"median_heading_deg", numberOrNull(median_heading_deg)},
           {"median_rotation_deg", numberOrNull(median_rotation_deg)},
+          {"median_all_heading_deg", numberOrNull(median_all_heading_deg)},
+          {"median_all_rotation_deg", numberOrNull(median_all_rotation_deg)},
           {"mean_correct_ratio", mean_correct_ratio},
           {"mean_matches", mean_matches},
           {"mean_inliers", mean_inliers},
@@ -308,6 +308,8 @@ nlohmann::json experimentSettings(const SparseMap& map, const RelposeExperimentO
                                   size_t query_frames) {
   return {{"extractor", map.extractor.toJson()},
           {"static_only", options.two_view.static_only},
+          {"pre_passes", prePassesName(options.two_view.pre_passes)},
+          {"pre_pass_budget", options.two_view.pre_pass_budget},
           {"matcher_ratio", options.two_view.matcher.ratio},
           {"epipolar_threshold", options.two_view.correct.epipolar_threshold},
           {"rotation_only_baseline_m", options.two_view.correct.rotation_only_baseline},
@@ -402,6 +404,10 @@ std::vector<Table> RelposeExperiment::tables() const {
   out.push_back(build("Relative pose error (deg)",
                       {{"error t (deg)", &RelposeModeStats::mean_heading_deg},
                        {"error R (deg)", &RelposeModeStats::mean_rotation_deg}},
+                      {true, true}));
+  out.push_back(build("Relative pose error over all pairs (deg)",
+                      {{"median t, all pairs (deg)", &RelposeModeStats::median_all_heading_deg},
+                       {"median R, all pairs (deg)", &RelposeModeStats::median_all_rotation_deg}},
                       {true, true}));
   out.push_back(build("Correct matches and success",
                       {{"avg correct match ratio", &RelposeModeStats::mean_correct_ratio},

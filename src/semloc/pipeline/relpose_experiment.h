@@ -53,6 +53,9 @@ struct RelposeModeStats {
   int translation_pairs = 0, translation_estimated = 0;
   double mean_heading_deg = 0, mean_rotation_deg = 0;
   double median_heading_deg = 0, median_rotation_deg = 0;
+  // Medians over every translation pair, a pair without an estimate counting as 90 deg heading
+  // and 180 deg rotation error (RelposeGroupStats); NaN when the group has no pair.
+  double median_all_heading_deg = 0, median_all_rotation_deg = 0;
   double mean_correct_ratio = 0;  // over all pairs (a pair without matches counts 0)
   double mean_matches = 0, mean_inliers = 0;
   // Rotation-only pairs (true baseline under CorrectMatchOptions::rotation_only_baseline),
@@ -80,7 +83,11 @@ struct RelposeExperiment {
 
   // The tables, in this order (rows: sequences, then "all" pooled over every pair):
   //   "Relative pose error (deg)": groups "error t (deg)" (translation heading) and
-  //       "error R (deg)" over the estimated pairs with a baseline, columns = modes (lower better)
+  //       "error R (deg)", means over the estimated pairs with a baseline, columns = modes
+  //       (lower better)
+  //   "Relative pose error over all pairs (deg)": groups "median t, all pairs (deg)" and
+  //       "median R, all pairs (deg)" over every pair with a baseline, a pair without an
+  //       estimate counting as 90 deg heading and 180 deg rotation error (lower better)
   //   "Correct matches and success": groups "avg correct match ratio" and "success rate"
   //       (= estimated rate: an essential matrix or rotation was estimated; higher better)
   //   "Accuracy and rotation-only pairs": groups "accurate rate" (higher better),

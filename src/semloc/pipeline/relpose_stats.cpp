@@ -6,10 +6,12 @@ namespace semloc {
 
 RelposeGroupStats relposeGroupStats(const std::vector<const TwoViewEvaluation*>& pairs) {
   RelposeGroupStats g;
-  std::vector<double> rot, head, ratio;
+  std::vector<double> rot, head, ratio, rot_all, head_all;
   for (const TwoViewEvaluation* e : pairs) {
     ++g.pairs;
     ratio.push_back(e->correct_ratio);
+    rot_all.push_back(e->estimated ? e->rotation_deg : kWorstRotationDeg);
+    if (!e->rotation_only) head_all.push_back(e->estimated ? e->heading_deg : kWorstHeadingDeg);
     if (!e->estimated) continue;
     ++g.estimated;
     g.accurate += e->accurate;
@@ -22,6 +24,8 @@ RelposeGroupStats relposeGroupStats(const std::vector<const TwoViewEvaluation*>&
   g.mean_heading_deg = h.mean;
   g.median_heading_deg = h.median;
   g.mean_correct_ratio = ErrorStats::of(ratio).mean;
+  g.median_all_rotation_deg = ErrorStats::of(rot_all).median;
+  g.median_all_heading_deg = ErrorStats::of(head_all).median;
   return g;
 }
 

@@ -15,7 +15,14 @@ struct RelposeGroupStats {
   double mean_rotation_deg = 0, median_rotation_deg = 0;
   double mean_heading_deg = 0, median_heading_deg = 0;
   double mean_correct_ratio = 0;  // over all pairs; 0 when there are none
+  // Medians over every pair (heading: those that are not rotation-only), a pair without an
+  // estimate counting as the worst error (kWorstRotationDeg, kWorstHeadingDeg); 0 when none.
+  double median_all_rotation_deg = 0, median_all_heading_deg = 0;
 };
+
+// The error a pair without an estimate counts as in the medians over all pairs.
+inline constexpr double kWorstRotationDeg = 180.0;
+inline constexpr double kWorstHeadingDeg = 90.0;
 
 RelposeGroupStats relposeGroupStats(const std::vector<const TwoViewEvaluation*>& pairs);
 

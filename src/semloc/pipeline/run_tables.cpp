@@ -109,6 +109,18 @@ std::vector<std::string> orderNames(std::vector<std::string> names,
   return out;
 }
 
+nlohmann::json numberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
+
+double RunEvaluation::localizedShare() const {
+  return query_frames > 0 ? static_cast<double>(localized) / query_frames : 0.0;
+}
+
+double RunEvaluation::successAmongLocalized() const {
+  return localized > 0 ? static_cast<double>(eval.successes) / localized : kNaN;
+}
+
 nlohmann::json RunEvaluation::toJson() const {
   return {{"sequence", sequence},
           {"mode", mode},
@@ -118,6 +130,9 @@ nlohmann::json RunEvaluation::toJson() const {
           {"has_frames_csv", has_frames_csv},
           {"query_frames", query_frames},
           {"localized", localized},
+          {"not_localized", notLocalized()},
+          {"localized_share", localizedShare()},
+          {"success_among_localized", numberOrNull(successAmongLocalized())},
           {"confidently_wrong", confidently_wrong},
           {"confidently_wrong_source", confidently_wrong_source}};
 }
@@ -230,12 +245,20 @@ std::vector<Table> LocalizationRuns::tables() const {
     t.markBest(lower_is_better);
     return t;
   };
-  return {errorTable("APE (m)", true), errorTable("ARE (deg)", false),
-          perModeTable("success rate", false,
-                       [](const RunEvaluation& r) { return r.eval.success_rate; }),
-          perModeTable("confidently wrong frames", true, [](const RunEvaluation& r) {
-            return static_cast<double>(r.confidently_wrong);
-          })};
+  return {
+      errorTable("APE (m)", true),
+      errorTable("ARE (deg)", false),
+      perModeTable("success rate", false,
+                   [](const RunEvaluation& r) { return r.eval.success_rate; }),
+      perModeTable("localized share", false,
+                   [](const RunEvaluation& r) { return r.localizedShare(); }),
+      perModeTable("success among localized", false,
+                   [](const RunEvaluation& r) { return r.successAmongLocalized(); }),
+      perModeTable("frames not localized", true,
+                   [](const RunEvaluation& r) { return static_cast<double>(r.notLocalized()); }),
+      perModeTable("confidently wrong frames", true, [](const RunEvaluation& r) {
+        return static_cast<double>(r.confidently_wrong);
+      })};
 }
 
 nlohmann::json LocalizationRuns::toJson() const {

@@ -26,6 +26,9 @@ struct RunEvaluation {
   int confidently_wrong = 0;
   std::string confidently_wrong_source;  // "frames.csv" | "trajectory"
 
+  int notLocalized() const { return query_frames - localized; }
+  double localizedShare() const;         // localized / query_frames (0 without frames)
+  double successAmongLocalized() const;  // successes / localized (NaN when none localized)
   nlohmann::json toJson() const;
 };
 
@@ -44,6 +47,10 @@ struct LocalizationRuns {
   //   "APE (m)"     groups max / median / RMSE, columns = modes (lower is better)
   //   "ARE (deg)"   the same
   //   "success rate" within the bounds, missing frames as failures (higher is better)
+  //   "localized share" frames with a pose / query frames (higher is better)
+  //   "success among localized" successes / localized frames (higher is better; "-" when
+  //       nothing was localized)
+  //   "frames not localized" (lower is better)
   //   "confidently wrong frames" localized but beyond the bounds (lower is better)
   // The best value of each row within each group is marked. A run with no localized frame has
   // no APE/ARE (cells "-"), and a mode not run for a sequence has every cell "-".
@@ -74,6 +81,9 @@ void writeLocalizationTables(const LocalizationRuns& runs, const std::filesystem
 std::string tablesToLongCsv(const std::vector<Table>& tables);
 // Every table's Markdown, separated by blank lines.
 std::string tablesToMarkdown(const std::vector<Table>& tables);
+
+// A JSON number, or null for NaN and infinities (a missing value).
+nlohmann::json numberOrNull(double v);
 
 // Orders names: first those of `known` in its order, then the rest alphabetically.
 std::vector<std::string> orderNames(std::vector<std::string> names,

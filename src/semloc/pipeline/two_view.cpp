@@ -30,6 +30,7 @@ void TwoViewOptions::Check() const {
   pose.Check();
   require(correct.epipolar_threshold > 0, "correct-match threshold must be > 0");
   require(accurate_rotation_deg > 0 && accurate_heading_deg > 0, "accuracy bounds must be > 0");
+  require(pre_pass_budget >= 1, "pre pass budget must be >= 1");
 }
 
 namespace {
@@ -52,11 +53,17 @@ void keepLabelled(Features& f, std::vector<LabelSet>& labels) {
   labels = std::move(kept);
 }
 
-// Features of one image: the `pre` mode detects inside the union of its boxes (and drops
-// keypoints that drifted out of every box); the others use the image's whole-image features
-// when given, else extract them.
+// Features of one image: the `pre` mode detects class by class (extractPerClass) or inside the
+// union of its boxes (and drops keypoints that drifted out of every box); the others use the
+// image's whole-image features when given, else extract them.
 void twoViewFeatures(const TwoViewImage& img, const FeatureExtractor& extractor, bool masked,
-                     uint64_t class_filter, Features& features, std::vector<LabelSet>& labels) {
+                     uint64_t class_filter, const TwoViewOptions& options, Features& features,
+                     std::vector<LabelSet>& labels) {
+  if (masked && options.pre_passes != PrePasses::kUnion) {
+    features = extractPerClass(img.gray, img.detections, class_filter, options.extractor,
+                               options.pre_passes, options.pre_pass_budget, labels);
+    return;
+  }
   const cv::Mat mask =
       masked ? maskFromDetections(img.detections, img.gray.size(), class_filter) : cv::Mat();
   features = !masked && img.unmasked ? *img.unmasked : extractor.extract(img.gray, mask);
@@ -112,8 +119,8 @@ TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const Cla
   const bool masked = options.mode == TwoViewMode::kPre;
   TwoViewResult r;
   Stopwatch timer;
-  twoViewFeatures(a, *extractor, masked, class_filter, r.features0, r.labels0);
-  twoViewFeatures(b, *extractor, masked, class_filter, r.features1, r.labels1);
+  twoViewFeatures(a, *extractor, masked, class_filter, options, r.features0, r.labels0);
+  twoViewFeatures(b, *extractor, masked, class_filter, options, r.features1, r.labels1);
   r.ms_features = timer.lapMs();
   r.matches = twoViewMatches(r, class_filter, options);
   r.ms_matching = timer.lapMs();

@@ -9,6 +9,7 @@
 #include "semloc/evaluation/two_view_metrics.h"
 #include "semloc/features/extractor.h"
 #include "semloc/matching/matcher.h"
+#include "semloc/pipeline/class_passes.h"
 #include "semloc/semantic/classes.h"
 #include "semloc/semantic/detections.h"
 #include "semloc/semantic/labels.h"
@@ -17,8 +18,8 @@ namespace semloc {
 
 // The paper's image-matching experiment, for one pair of images.
 //   baseline: no semantics.
-//   pre:  features detected only inside boxes, matched only between keypoints of the same class
-//         (ratio test within the class), pooled.
+//   pre:  features detected only inside boxes (one pass per class by default), matched only
+//         between keypoints of the same class (ratio test within the class), pooled.
 //   post: match everything (ratio test over all features), keep class-consistent matches.
 enum class TwoViewMode { kBaseline, kPre, kPost };
 std::string twoViewModeName(TwoViewMode mode);
@@ -30,6 +31,11 @@ struct TwoViewOptions {
   // pre/post: only long-term static classes, the paper's filter ("matches within long-term
   // static objects"); false = every detected class, movable ones included (--all-classes).
   bool static_only = true;
+  // pre: one detection pass per class, its budget proportional to its mask's area (the paper's
+  // class-by-class masking); per-class-fixed: pre_pass_budget features per pass; union: one
+  // pass in the union of the boxes.
+  PrePasses pre_passes = PrePasses::kPerClassArea;
+  int pre_pass_budget = 1024;
   ExtractorOptions extractor;
   MatcherOptions matcher;
   RelativePoseOptions pose;

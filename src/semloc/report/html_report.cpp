@@ -33,6 +33,7 @@ nav.contents { background: #f7f9fb; border: 1px solid #dde3ea; padding: 8px 14px
 nav.contents ol { margin: 4px 0; padding-left: 22px; }
 nav.contents a { color: #0a5a8c; text-decoration: none; }
 table { border-collapse: collapse; margin: 10px 0 6px; font-size: 14px; }
+div.table-scroll { max-width: 100%; overflow-x: auto; }
 caption { caption-side: top; text-align: left; font-weight: bold; padding: 4px 0 6px; }
 th, td { border: 1px solid #cfcfcf; padding: 4px 10px; }
 thead th { background: #eef2f6; font-weight: 600; text-align: center; }
@@ -96,7 +97,7 @@ std::string htmlEscape(const std::string& s) { return escapeMarkup(s, false); }
 
 std::string tableToHtml(const Table& t) {
   std::ostringstream o;
-  o << "<table class=\"results\">\n";
+  o << "<div class=\"table-scroll\">\n<table class=\"results\">\n";
   if (!t.title.empty()) o << "<caption>" << htmlEscape(t.title) << "</caption>\n";
   o << "<thead>\n";
   bool has_groups = false;
@@ -130,7 +131,7 @@ std::string tableToHtml(const Table& t) {
     }
     o << "</tr>\n";
   }
-  o << "</tbody>\n</table>\n";
+  o << "</tbody>\n</table>\n</div>\n";
   return o.str();
 }
 
