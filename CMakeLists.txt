@@ -13,8 +13,10 @@ option(SEMLOC_WERROR "Treat compiler warnings as errors" OFF)
 option(SEMLOC_BUILD_TESTS "Build the test suite" ON)
 option(SEMLOC_BUILD_BENCH "Build the benchmarks" ON)
 
+# Test-only reference data (tests and benchmarks; the library and semloc never use it).
 set(SEMLOC_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
-    "Folder with the shared data (seeds/, data/, models/); tests skip what is absent")
+    "Folder with the shared test data (seeds/, data/, models/); tests skip what is absent")
+include(GNUInstallDirs)
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d flann calib3d)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -35,6 +37,19 @@ endif()
 
 add_subdirectory(src/semloc)
 add_subdirectory(apps/semloc)
+
+# Shipped data and models (data/, models/; src/semloc/util/resource_paths.h): found at run time
+# beside the executable as <bin>/../share/semloc/{data,models}. In the build tree these are links
+# to the source folders (bin/, tests/ and bench/ sit beside share/); installed, copies.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/semloc)
+foreach(resource data models)
+  file(CREATE_LINK ${CMAKE_SOURCE_DIR}/${resource} ${CMAKE_BINARY_DIR}/share/semloc/${resource}
+       SYMBOLIC)
+  install(DIRECTORY ${resource}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/semloc/${resource})
+endforeach()
+install(FILES README.md NOTICE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY LICENSES DESTINATION ${CMAKE_INSTALL_DOCDIR})
+include(cmake/package.cmake)
 
 if(SEMLOC_BUILD_TESTS)
   enable_testing()

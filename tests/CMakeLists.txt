@@ -2,6 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 file(GLOB_RECURSE SEMLOC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# package/: the install and package checks, with their own programs (package/package.cmake).
+list(FILTER SEMLOC_TEST_SOURCES EXCLUDE REGEX "/tests/package/")
 add_executable(semloc_tests ${SEMLOC_TEST_SOURCES})
 target_link_libraries(semloc_tests PRIVATE semloc semloc_warnings GTest::gtest GTest::gtest_main)
 target_include_directories(semloc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -12,3 +14,4 @@ add_dependencies(semloc_tests semloc_cli)
 gtest_discover_tests(semloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 include(layers.cmake)
+include(package/package.cmake)

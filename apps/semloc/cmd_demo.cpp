@@ -32,6 +32,7 @@ std::string commandLine(const DemoOptions& o) {
       (o.features == d.features ? dynamicRangeText(d.dynamic_min, d.dynamic_max) : "off"))
     line += " --dynamic " + dynamic;
   if (o.modes != d.modes) line += " --modes " + joinList(o.modes, ",");
+  if (o.textures != d.textures) line += " --textures " + o.textures;
   if (o.threads != d.threads) line += " --threads " + std::to_string(o.threads);
   if (o.reuse) line += " --reuse";
   return line;
@@ -74,6 +75,9 @@ void registerDemo(CLI::App& app) {
          "--modes", [&o](const std::string& m) { o.modes = splitList(m); },
          "Comma-separated localization modes")
       ->default_str(joinList(o.modes, ","));
+  cmd->add_option("--textures", o.textures,
+                  "Wall textures: a folder of images, or 'procedural' (default: the ISS images "
+                  "shipped in share/semloc/data/iss-real)");
   cmd->add_option("--threads", o.threads, "Worker threads (0 = all cores)")->capture_default_str();
   cmd->add_flag("--reuse", o.reuse,
                 "Keep OUT/dataset and OUT/maps when they were made with the same settings");

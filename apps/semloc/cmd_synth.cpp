@@ -60,8 +60,8 @@ void registerSynth(CLI::App& app) {
                   "Frames per sequence for the realism statistics (0 = off)")
       ->capture_default_str();
   cmd->add_option("--textures", o.texture_dir,
-                  "Folder of real ISS images for wall textures (missing = procedural)")
-      ->capture_default_str();
+                  "Wall textures: a folder of images, or 'procedural' (default: the ISS images "
+                  "shipped in share/semloc/data/iss-real; SEMLOC_DATA=DIR overrides that)");
   cmd->add_option("--contact-sheet", args->contact_sheet,
                   "Also write a contact sheet (PNG/JPEG) of map and query frames with their boxes");
   cmd->callback([args] { runSynth(*args); });

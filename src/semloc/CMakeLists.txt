@@ -25,14 +25,19 @@ function(semloc_layer folder)
   set(root ${SEMLOC_INCLUDE_ROOT}/${target})
   file(MAKE_DIRECTORY ${root}/semloc)
   file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${folder} ${root}/semloc/${folder} SYMBOLIC)
-  target_include_directories(${target} PUBLIC ${root})
-  target_include_directories(${target} SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${root}>
+                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_include_directories(${target} SYSTEM PUBLIC $<BUILD_INTERFACE:${OpenCV_INCLUDE_DIRS}>)
   list(TRANSFORM arg_DEPS PREPEND semloc_)
   list(TRANSFORM arg_PRIVATE_DEPS PREPEND semloc_)
   target_link_libraries(${target}
     PUBLIC ${arg_DEPS} ${OpenCV_LIBS} Eigen3::Eigen nlohmann_json::nlohmann_json
-    PRIVATE ${arg_PRIVATE_DEPS} semloc_warnings)
+    PRIVATE ${arg_PRIVATE_DEPS} $<BUILD_INTERFACE:semloc_warnings>)
   target_link_libraries(semloc INTERFACE ${target})
+  # Installed as semloc::<folder> (lib/cmake/semloc), headers under include/semloc/<folder>/.
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${folder})
+  install(DIRECTORY ${folder}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/semloc/${folder}
+          FILES_MATCHING PATTERN "*.h")
   set(SEMLOC_LAYERS ${SEMLOC_LAYERS} ${folder} PARENT_SCOPE)
 endfunction()
 
@@ -67,7 +72,9 @@ foreach(folder ${folders})
 endforeach()
 
 # semloc/version.h, for every layer.
-target_include_directories(semloc_util PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(semloc_util PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/semloc/version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/semloc)
 
 # SURF's orientation computes its sample angles in a branch-free loop; without trapping math the
 # compiler may vectorise its selects (no result changes: semloc never reads the FP exception flags).
@@ -84,10 +91,6 @@ foreach(folder features map localization pipeline)
 endforeach()
 target_link_libraries(semloc_camera PRIVATE yaml-cpp)
 target_link_libraries(semloc_estimators PRIVATE Ceres::ceres)
-
-# Real ISS images for the synthetic benchmark's wall textures (procedural when absent).
-target_compile_definitions(semloc_synth PRIVATE
-  SEMLOC_DEFAULT_TEXTURE_DIR="${SEMLOC_SHARED_DIR}/data/iss-real")
 
 # Map file schema: generated code built as its own object library, without semloc's warnings.
 set(SEMLOC_PROTO_DIR ${CMAKE_CURRENT_BINARY_DIR}/proto)
@@ -106,3 +109,23 @@ target_sources(semloc_map PRIVATE $<TARGET_OBJECTS:semloc_proto>)
 add_dependencies(semloc_map semloc_proto)
 target_include_directories(semloc_map SYSTEM PRIVATE ${SEMLOC_PROTO_DIR})
 target_link_libraries(semloc_map PRIVATE protobuf::libprotobuf)
+install(FILES ${SEMLOC_PROTO_DIR}/semloc/map/map.pb.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/semloc/map)
+
+# The installed library: every layer and the umbrella semloc::semloc, with a package config
+# (cmake/semlocConfig.cmake.in) that finds their dependencies.
+set_target_properties(semloc PROPERTIES EXPORT_NAME semloc)
+list(TRANSFORM SEMLOC_LAYERS PREPEND semloc_ OUTPUT_VARIABLE SEMLOC_LAYER_TARGETS)
+install(TARGETS semloc ${SEMLOC_LAYER_TARGETS} EXPORT semlocTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+set(SEMLOC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/semloc)
+install(EXPORT semlocTargets NAMESPACE semloc:: DESTINATION ${SEMLOC_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/semlocConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/semlocConfig.cmake INSTALL_DESTINATION ${SEMLOC_CMAKE_DIR}
+  PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/semlocConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/semlocConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/semlocConfigVersion.cmake
+        DESTINATION ${SEMLOC_CMAKE_DIR})

@@ -18,7 +18,7 @@ constexpr int kSurveyFrames = 80;  // fewer: too sparse a map to localize at all
 const test::SynthMapFixture& heavy() {
   static const test::SynthMapFixture f("heavy", [] {
     SynthOptions o = test::smallSynthOptions({"iva_kibo_trans"}, kQueryFrames, kSurveyFrames);
-    o.changes = ChangeLevel::kHeavy;  // (called only behind SEMLOC_REQUIRE_SHARED: ISS textures)
+    o.changes = ChangeLevel::kHeavy;  // the shipped ISS textures (smallSynthOptions)
     return o;
   }());
   return f;
@@ -33,9 +33,8 @@ LocalizationSummary runMode(LocalizationMode mode) {
 }
 
 TEST(LocalizationHeavyChanges, BaselineIsConfidentlyWrongAndSemanticModesLessSo) {
-  // With procedural wall textures (no shared data) the same scene does not fool the baseline
-  // (0 confidently wrong of 10 when written): the look-alike walls need the real ISS textures.
-  SEMLOC_REQUIRE_SHARED();
+  // With procedural wall textures the same scene does not fool the baseline (0 confidently
+  // wrong of 10 when written): the look-alike walls need the real ISS textures (the default).
   ASSERT_TRUE(heavy().queries.front().detections.has_value());
   const LocalizationSummary base = runMode(LocalizationMode::kBaseline);
   SCOPED_TRACE("baseline: " + base.toText());

@@ -20,14 +20,12 @@ const test::SynthMapFixture& noChange() {
     o.frames = kQueryFrames;
     o.changes = ChangeLevel::kNone;
     o.stats_frames = 0;
-    o.texture_dir = test::issReal("").string();
     return o;
   }());
   return f;
 }
 
 TEST(LocalizationNoChanges, BaselineAndSemanticFallbackMeetTheAccuracyCheck) {
-  SEMLOC_REQUIRE_SHARED();
   for (LocalizationMode mode : {LocalizationMode::kBaseline, LocalizationMode::kSemanticFallback}) {
     LocalizerOptions o;
     o.mode = mode;

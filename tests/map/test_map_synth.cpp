@@ -23,7 +23,6 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(SynthSurface, DistanceToSurfaceIsExactForWallsAndBoxes) {
-  SEMLOC_REQUIRE_SHARED();
   SynthGenerator gen(test::smallSynthOptions({"td_yaw"}, 1, 2));
   const SynthWorld& w = gen.world();
   const SceneState& s = gen.session(0).state;
@@ -60,7 +59,6 @@ constexpr int kFrames = 20;
 class MapSynth : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    if (!test::haveShared()) return;
     dir_ = fs::temp_directory_path() / ("semloc_test_map_synth_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
@@ -84,7 +82,6 @@ class MapSynth : public ::testing::Test {
     seq_.reset();
     gen_.reset();
   }
-  void SetUp() override { SEMLOC_REQUIRE_SHARED(); }
   static MapBuildOptions options(const std::string& features) {
     MapBuildOptions o;
     o.extractor.name = features;

@@ -119,7 +119,6 @@ void expectMarkdownFromJson(const std::string& md, const nlohmann::json& json_ta
 }
 
 TEST(DemoEndToEnd, QuickWritesEverythingAndTheTablesComeFromTheJson) {
-  SEMLOC_REQUIRE_SHARED();
   test::TempDir tmp;
   const fs::path out = tmp / "demo";
   const auto r = test::runCli("demo --quick --threads 2 --out " + out.string());

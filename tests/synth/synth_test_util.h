@@ -18,7 +18,6 @@ inline SynthOptions smallSynthOptions(std::vector<std::string> sequences = {"td_
   o.map_frames = map_frames;
   o.stats_frames = 0;
   o.threads = 2;
-  o.texture_dir = haveShared() ? issReal("").string() : "";
   return o;
 }
 

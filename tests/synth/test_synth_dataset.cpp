@@ -279,10 +279,9 @@ TEST_F(SynthWritten, GroundTruthFileMatchesTheRenders) {
 TEST(SynthCli, WritesADatasetAndRejectsBadOptions) {
   test::TempDir tmp;
   const std::string cli = SEMLOC_CLI;
-  const std::string tex = test::haveShared() ? "" : " --textures ''";
   const std::string ok = cli + " synth --out " + (tmp / "d").string() +
-                         " --frames 2 --map-frames 2 --sequences td_yaw --stats-frames 0" + tex +
-                         " > " + (tmp / "log").string() + " 2>&1";
+                         " --frames 2 --map-frames 2 --sequences td_yaw --stats-frames 0" + " > " +
+                         (tmp / "log").string() + " 2>&1";
   EXPECT_EQ(std::system(ok.c_str()), 0) << slurp(tmp / "log");
   EXPECT_TRUE(fs::exists(tmp / "d" / "td_yaw" / "gray.txt"));
   EXPECT_NE(slurp(tmp / "log").find("wrote 2 sequences"), std::string::npos);
@@ -313,9 +312,10 @@ TEST(SynthRender, MotionBlurSmoothsMovingFramesAndKeepsGeometry) {
   EXPECT_LT(energy(b.gray), 0.9 * energy(a.gray));
 }
 
-TEST(SynthTextures, ProceduralFallbackWithoutRealImages) {
-  const TextureFactory f("/nonexistent/folder");
+TEST(SynthTextures, ProceduralPanelsWhenAskedFor) {
+  const TextureFactory f(resolveSynthTextureDir(kProceduralTextures));
   EXPECT_FALSE(f.usesRealImages());
+  EXPECT_THROW(TextureFactory("/nonexistent/folder"), InputError);
   SynthRng rng(1);
   const cv::Mat panel = f.rackPanel(rng, 555, 1050);
   cv::Scalar mean, sd;

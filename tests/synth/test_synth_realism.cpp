@@ -10,10 +10,8 @@ namespace semloc {
 namespace {
 
 TEST(SynthRealism, DefaultSceneStatistics) {
-  SEMLOC_REQUIRE_SHARED();
   test::TempDir tmp;
   SynthOptions o;  // the default scene
-  o.texture_dir = test::issReal("").string();
   o.frames = 4;
   o.map_frames = 24;
   o.stats_frames = 2;

@@ -61,6 +61,7 @@ SynthOptions DemoOptions::synthOptions() const {
   s.seed = seed;
   s.changes = changes;
   s.threads = threads;
+  s.texture_dir = textures;
   if (quick) {
     s.sequences = quickSequences();
     s.frames = 15;

@@ -36,6 +36,8 @@ struct DemoOptions {
   int dynamic_min = ExtractorOptions::surfDynamic().dynamic_min;
   int dynamic_max = ExtractorOptions::surfDynamic().dynamic_max;
   std::vector<std::string> modes = localizationModeNames();  // every mode
+  // Wall textures of the dataset (SynthOptions::texture_dir): "" = the shipped ISS images.
+  std::string textures;
   int threads = 0;           // 0 = all cores; the results do not depend on it
   bool reuse = false;        // keep OUT/dataset and OUT/maps when their settings match
   std::string command_line;  // shown in the report

@@ -120,7 +120,7 @@ SynthGenerator::SynthGenerator(const SynthOptions& options) : opt_(options) {
   opt_.Check();
   gt_options.Check();
   detector.Check();
-  textures_ = std::make_unique<TextureFactory>(opt_.texture_dir);
+  textures_ = std::make_unique<TextureFactory>(resolveSynthTextureDir(opt_.texture_dir));
   world_ = std::make_unique<SynthWorld>(buildSynthWorld(opt_.seed, *textures_));
   raw_cam_ = Camera::astrobeeNavCam();
   if (opt_.width != raw_cam_.width) raw_cam_ = raw_cam_.scaled(opt_.width, opt_.height);

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "semloc/util/error.h"
+#include "semloc/util/resource_paths.h"
 
 namespace semloc {
 
@@ -37,12 +38,12 @@ const std::vector<std::string>& synthSequenceNames() {
   return names;
 }
 
-std::string defaultSynthTextureDir() {
-#ifdef SEMLOC_DEFAULT_TEXTURE_DIR
-  return SEMLOC_DEFAULT_TEXTURE_DIR;
-#else
-  return "";
-#endif
+std::filesystem::path resolveSynthTextureDir(const std::string& texture_dir) {
+  if (texture_dir == kProceduralTextures) return {};
+  if (!texture_dir.empty() && !std::filesystem::is_directory(texture_dir))
+    throw InputError("synth: texture folder " + texture_dir +
+                     " not found (--textures DIR, or --textures procedural)");
+  return findData(kDefaultTextureData, texture_dir, "--textures DIR (or --textures procedural)");
 }
 
 void parseSynthSize(const std::string& text, int& width, int& height) {
@@ -79,17 +80,20 @@ void SynthOptions::Check() const {
 }
 
 nlohmann::json SynthOptions::toJson() const {
-  return {{"seed", seed},
-          {"changes", changeLevelName(changes)},
-          {"width", width},
-          {"height", height},
-          {"sequences", sequences},
-          {"frames", frames},
-          {"map_frames", map_frames},
-          {"rate_hz", rate_hz},
-          {"motion_blur_samples", motion_blur_samples},
-          {"exposure_s", exposure_s},
-          {"noise_sigma", noise_sigma}};
+  nlohmann::json j = {{"seed", seed},
+                      {"changes", changeLevelName(changes)},
+                      {"width", width},
+                      {"height", height},
+                      {"sequences", sequences},
+                      {"frames", frames},
+                      {"map_frames", map_frames},
+                      {"rate_hz", rate_hz},
+                      {"motion_blur_samples", motion_blur_samples},
+                      {"exposure_s", exposure_s},
+                      {"noise_sigma", noise_sigma}};
+  // Only when not the default, so that the default dataset's settings stay as they were.
+  if (!texture_dir.empty()) j["textures"] = texture_dir;
+  return j;
 }
 
 uint64_t mixSeed(uint64_t seed, uint64_t a, uint64_t b, uint64_t c) {

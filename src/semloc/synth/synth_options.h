@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -22,8 +23,17 @@ const std::vector<std::string>& synthSequenceNames();
 // The mapping sequence's folder name.
 inline const char* kMapSequenceName = "map_survey";
 
-// The folder of real ISS images configured at build time (SEMLOC_SHARED_DIR/data/iss-real).
-std::string defaultSynthTextureDir();
+// The wall textures, SynthOptions::texture_dir:
+//   ""            the default: the real ISS images shipped with semloc (data/iss-real, found by
+//                 findData(), src/semloc/util/resource_paths.h); they define the default dataset;
+//   "procedural"  procedural panels only (a different dataset);
+//   DIR           the images (.jpg/.jpeg/.png, at least 200x200) in DIR.
+inline constexpr const char* kProceduralTextures = "procedural";
+inline constexpr const char* kDefaultTextureData = "iss-real";
+
+// The folder to load texture images from, empty for procedural panels. Throws InputError when
+// the default images or DIR are not found (the message says where it looked and how to fix it).
+std::filesystem::path resolveSynthTextureDir(const std::string& texture_dir);
 
 // Settings of `semloc synth`. The defaults are the main job's dataset.
 struct SynthOptions {
@@ -40,9 +50,9 @@ struct SynthOptions {
   double noise_sigma = 1.5;     // read noise (gray levels); shot noise adds to it
   int threads = 0;              // 0 = all cores; output does not depend on it
   int stats_frames = 8;         // realism statistics: frames sampled per sequence (0 = off)
-  // Real ISS images for the wall textures (default: ../shared/data/iss-real as configured at
-  // build time); empty or missing = procedural textures (a different dataset).
-  std::string texture_dir = defaultSynthTextureDir();
+  // Wall textures: "" = the shipped ISS images, "procedural", or a folder of images
+  // (resolveSynthTextureDir). Never a silent switch: a missing folder is an error.
+  std::string texture_dir;
 
   void Check() const;  // throws OptionError
   nlohmann::json toJson() const;

@@ -5,6 +5,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "semloc/util/error.h"
+
 namespace semloc {
 
 namespace fs = std::filesystem;
@@ -48,7 +50,8 @@ std::string randomLabelText(SynthRng& rng) {
 
 TextureFactory::TextureFactory(const fs::path& dir) {
   std::error_code ec;
-  if (dir.empty() || !fs::is_directory(dir, ec)) return;
+  if (dir.empty()) return;
+  if (!fs::is_directory(dir, ec)) throw InputError(dir.string() + ": texture folder not found");
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const auto ext = e.path().extension().string();
@@ -61,6 +64,9 @@ TextureFactory::TextureFactory(const fs::path& dir) {
     real_.push_back(m);
     real_names_.push_back(f.filename().string());
   }
+  if (real_.empty())
+    throw InputError(dir.string() +
+                     ": no texture image (.jpg/.jpeg/.png, at least 200x200) in this folder");
 }
 
 cv::Mat TextureFactory::proceduralPatch(SynthRng& rng, int w, int h) const {

@@ -17,8 +17,9 @@ double gaussian(SynthRng& rng, double sigma);
 
 // Makes the 8-bit texture images of the synthetic ISS module: rack panels built from crops of the
 // real ISS images (flips, scale, contrast) plus procedural detail (labels with random text,
-// rivets, stripes, cable runs), and the faces of the objects. Without real images (folder absent
-// or empty) the panels are procedural. Texel size: kTexelM metres.
+// rivets, stripes, cable runs), and the faces of the objects. With an empty folder path the
+// panels are procedural; a folder without a usable image is an InputError. Texel size: kTexelM
+// metres.
 class TextureFactory {
  public:
   static constexpr double kTexelM = 0.002;
