@@ -1,5 +1,6 @@
 # The install and the package (issue 20), as a new user gets them: `cmake --install` into a
 # temporary prefix outside the source and build trees (fixture semloc_prefix), then
+#   Package.BuildTreeDemoReference         the build tree's `semloc demo --quick` (fixture)
 #   Package.InstalledDemoMatchesBuildTree  the installed `semloc demo --quick`, run from an
 #                                          unrelated folder, writes the same results/*.json as
 #                                          the build tree's (apart from times and paths)
@@ -25,12 +26,21 @@ add_test(NAME Package.Install
           -P ${pkg}/install.cmake)
 set_tests_properties(Package.Install PROPERTIES FIXTURES_SETUP semloc_prefix TIMEOUT 120)
 
-add_test(NAME Package.InstalledDemoMatchesBuildTree
-  COMMAND ${CMAKE_COMMAND} -DBUILD_CLI=$<TARGET_FILE:semloc_cli>
-          -DPREFIX=${SEMLOC_PACKAGE_PREFIX} -DWORK=${SEMLOC_PACKAGE_TMP}/demo
-          -DJSON_SAME=$<TARGET_FILE:semloc_json_same> -P ${pkg}/demo_same.cmake)
+foreach(run build-tree installed)
+  if(run STREQUAL "build-tree")
+    set(test Package.BuildTreeDemoReference)
+  else()
+    set(test Package.InstalledDemoMatchesBuildTree)
+  endif()
+  add_test(NAME ${test}
+    COMMAND ${CMAKE_COMMAND} -DRUN=${run} -DBUILD_CLI=$<TARGET_FILE:semloc_cli>
+            -DPREFIX=${SEMLOC_PACKAGE_PREFIX} -DWORK=${SEMLOC_PACKAGE_TMP}/demo
+            -DJSON_SAME=$<TARGET_FILE:semloc_json_same> -P ${pkg}/demo_same.cmake)
+  set_tests_properties(${test} PROPERTIES TIMEOUT 600)
+endforeach()
+set_tests_properties(Package.BuildTreeDemoReference PROPERTIES FIXTURES_SETUP semloc_demo_ref)
 set_tests_properties(Package.InstalledDemoMatchesBuildTree PROPERTIES
-  FIXTURES_REQUIRED semloc_prefix TIMEOUT 600)
+  FIXTURES_REQUIRED "semloc_prefix;semloc_demo_ref")
 
 add_test(NAME Package.NoTreePathsInBinary
   COMMAND ${CMAKE_COMMAND} -DBINARY=${SEMLOC_PACKAGE_PREFIX}/bin/semloc
