@@ -47,6 +47,20 @@ std::function<void()> addExtractorOptions(CLI::App* cmd, std::string& name, int&
   };
 }
 
+std::function<void()> addModelOption(CLI::App* cmd, std::string& model, const std::string& name,
+                                     MatcherOptions* matcher) {
+  cmd->add_option("--model", model,
+                  "xfeat: the ONNX model file (default: $SEMLOC_MODELS/, models/, "
+                  "../shared/models/, then the configured shared folder's models/)");
+  return [cmd, &name, matcher] {
+    if (!matcher || name != "xfeat") return;
+    const CLI::Option* ratio = cmd->get_option_no_throw("--ratio");
+    // MatcherOptions::mutualNearest's rule, keeping the command's other matcher settings.
+    if (!ratio || ratio->count() == 0) matcher->ratio = MatcherOptions::mutualNearest().ratio;
+    matcher->mutual = true;
+  };
+}
+
 CLI::Option* addPathOption(CLI::App* cmd, const std::string& name,
                            std::optional<std::filesystem::path>& path, const std::string& help) {
   return cmd->add_option_function<std::string>(

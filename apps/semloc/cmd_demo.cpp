@@ -33,6 +33,8 @@ std::string commandLine(const DemoOptions& o) {
     line += " --dynamic " + dynamic;
   if (o.modes != d.modes) line += " --modes " + joinList(o.modes, ",");
   if (o.threads != d.threads) line += " --threads " + std::to_string(o.threads);
+  if (!o.learned) line += " --no-learned";
+  if (!o.model.empty()) line += " --model " + o.model;
   if (o.reuse) line += " --reuse";
   return line;
 }
@@ -40,6 +42,7 @@ std::string commandLine(const DemoOptions& o) {
 void runDemoCommand(DemoOptions o) {
   o.command_line = commandLine(o);
   const DemoResult r = runDemo(o, stageProgress("demo"));
+  for (const auto& note : r.notes) std::cerr << "semloc demo: " << note << "\n";
   std::cout << r.tables_markdown;
   std::cout << "\nstage                 seconds\n";
   for (const auto& s : r.stages)
@@ -75,6 +78,13 @@ void registerDemo(CLI::App& app) {
          "Comma-separated localization modes")
       ->default_str(joinList(o.modes, ","));
   cmd->add_option("--threads", o.threads, "Worker threads (0 = all cores)")->capture_default_str();
+  cmd->add_flag("--learned,!--no-learned", o.learned,
+                "Relative pose: also the learned rows (XFeat + mutual NN on the same pairs; left "
+                "out with a message when the model is not found)")
+      ->capture_default_str();
+  cmd->add_option("--model", o.model,
+                  "The XFeat ONNX model (default: $SEMLOC_MODELS/, models/, ../shared/models/, "
+                  "the configured shared folder's models/)");
   cmd->add_flag("--reuse", o.reuse,
                 "Keep OUT/dataset and OUT/maps when they were made with the same settings");
   cmd->callback([a] {

@@ -9,6 +9,7 @@
 #include "semloc/evaluation/trajectory_metrics.h"
 #include "semloc/map/map_file.h"
 #include "semloc/map/sparse_map.h"
+#include "semloc/pipeline/learned_rows.h"
 #include "semloc/pipeline/relpose_experiment.h"
 #include "semloc/pipeline/run_tables.h"
 #include "semloc/util/atomic_file.h"
@@ -29,6 +30,8 @@ struct EvalArgs {
   bool relpose = false;
   std::string map;
   RelposeExperimentOptions relpose_options;
+  bool learned = false;  // also the XFeat rows on the same pairs
+  ExtractorOptions learned_extractor = ExtractorOptions::xfeat();
   // shared
   std::string dataset, out;
   TrajectoryEvalOptions trajectory;
@@ -56,9 +59,35 @@ void runRuns(const EvalArgs& a) {
   }
 }
 
+// The learned rows: XFeat with mutual nearest neighbours on the pairs of `classical`.
+void runLearnedRows(const EvalArgs& a, const SparseMap& map, const RelposeExperiment& classical) {
+  RelposeExperimentOptions o = a.relpose_options;
+  const uint64_t seed = o.two_view.matcher.seed;
+  o.two_view.matcher = MatcherOptions::mutualNearest();
+  o.two_view.matcher.seed = seed;
+  o.pair_extractor = a.learned_extractor;
+  const RelposeExperiment ex =
+      runRelposeExperiment(map, a.dataset, o, terminalProgress("relpose xfeat"));
+  std::cout << "\n## Learned features (XFeat)\n\n"
+            << kLearnedRowsNote << "\n\n"
+            << learnedComparisonTable(classical, ex).toMarkdown() << "\n"
+            << ex.toMarkdown();
+  std::cout << "\n"
+            << ex.pairs.size() << " XFeat pairs in " << ex.wall_seconds << " s (" << ex.mean_ms_pair
+            << " ms per pair and mode)\n";
+  if (!a.out.empty()) {
+    const std::filesystem::path dir = std::filesystem::path(a.out) / "learned";
+    writeRelposeTables(ex, dir);
+    std::cout << "wrote " << dir.string() << "/relpose.md, relpose.csv, relpose.json, "
+              << "relpose_pairs.csv\n";
+  }
+}
+
 void runRelposeExperimentCmd(const EvalArgs& a) {
   const RelposeExperimentOptions& o = a.relpose_options;
   const SparseMap map = loadMap(a.map);
+  // The model is checked before the long classical run.
+  if (a.learned) createExtractor(a.learned_extractor);
   const RelposeExperiment ex = runRelposeExperiment(map, a.dataset, o, terminalProgress("relpose"));
   std::cout << ex.toMarkdown();
   std::cout << "\n"
@@ -69,6 +98,7 @@ void runRelposeExperimentCmd(const EvalArgs& a) {
     writeRelposeTables(ex, a.out);
     std::cout << "wrote " << a.out << "/relpose.md, relpose.csv, relpose.json, relpose_pairs.csv\n";
   }
+  if (a.learned) runLearnedRows(a, map, ex);
 }
 
 void runEval(const EvalArgs& a) {
@@ -79,6 +109,7 @@ void runEval(const EvalArgs& a) {
     throw OptionError(
         "eval: give exactly one of --estimate/--groundtruth, --runs (with --dataset) or "
         "--relpose (with --map and --dataset)");
+  if (a.learned && !a.relpose) throw OptionError("eval: --learned goes with --relpose");
   if (one) {
     if (a.estimate.empty() || a.groundtruth.empty())
       throw OptionError("eval: --estimate and --groundtruth go together");
@@ -127,6 +158,17 @@ void registerEval(CLI::App& app) {
                 "--relpose: pre/post on static classes only (the paper's), or on every detected "
                 "class")
       ->capture_default_str();
+  cmd->add_flag("--learned", args->learned,
+                "--relpose: also the learned rows, XFeat (top-k) with mutual nearest neighbours "
+                "on the same pairs (not SuperGlue)");
+  cmd->add_option("--model", args->learned_extractor.model,
+                  "--learned: the XFeat ONNX model (default: the model search, $SEMLOC_MODELS)");
+  cmd->add_option("--max-features", args->learned_extractor.max_features,
+                  "--learned: XFeat top-k (0 = 4096)")
+      ->capture_default_str();
+  cmd->add_flag("--masked-input", args->learned_extractor.masked_input,
+                "--learned: pre runs the network per class on the masked image (the paper's "
+                "pre-processing, 1024 points per pass unless --max-features)");
   TrajectoryEvalOptions& t = args->trajectory;
   cmd->add_option_function<std::string>(
          "--align", [&t](const std::string& s) { t.align = alignmentFromName(s); },

@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "semloc/features/extractor.h"
 #include "semloc/features/surf/surf_extractor.h"
+#include "semloc/features/xfeat/xfeat_extractor.h"
 #include "semloc/io/features_csv.h"
 #include "semloc/io/image.h"
 #include "semloc/util/atomic_file.h"
@@ -23,14 +24,15 @@ namespace {
 struct FeaturesArgs {
   std::string image, dynamic_method = "onepass", mask, out;
   int repeat = 1;
-  int threads = 1;  // surf::SurfOptions::threads
+  int threads = 1;  // surf::SurfOptions::threads, xfeat::XFeatOptions::threads
   ExtractorOptions o{.name = "surf"};
-  std::function<void()> finish_extractor;
+  std::function<void()> finish_extractor, finish_model;
 };
 
 void runFeatures(const FeaturesArgs& a) {
   require(a.repeat >= 1, "--repeat must be >= 1");
-  require(a.threads == 1 || a.o.name == "surf", "--threads needs --features surf");
+  require(a.threads == 1 || a.o.name == "surf" || a.o.name == "xfeat",
+          "--threads needs --features surf or xfeat");
   const ExtractorOptions& o = a.o;
   const bool sequential = a.dynamic_method == "sequential";
   require(!sequential || o.dynamic(),
@@ -52,6 +54,8 @@ void runFeatures(const FeaturesArgs& a) {
       if (sequential) so.mode = surf::ThresholdMode::kSequential;
       so.threads = a.threads;
       ex = std::make_unique<SurfExtractor>(o, so);
+    } else if (o.name == "xfeat") {
+      ex = std::make_unique<XFeatExtractor>(o, a.threads);
     } else {
       ex = createExtractor(o);
     }
@@ -84,10 +88,17 @@ void registerFeatures(CLI::App& app) {
       ->check(CLI::IsMember({"onepass", "sequential"}))
       ->capture_default_str();
   cmd->add_option("--mask", args->mask, "Mask image (non-zero = detect there)");
+  cmd->add_option("--max-features", o.max_features,
+                  "Keep the N best keypoints (0 = extractor default; xfeat: 4096)")
+      ->capture_default_str();
+  cmd->add_flag("--masked-input", o.masked_input,
+                "xfeat: run the network on the masked image (default: the mask selects keypoints "
+                "after the network)");
+  args->finish_model = addModelOption(cmd, o.model, o.name, nullptr);
   cmd->add_flag("--upright", o.upright, "No orientation");
   cmd->add_flag("--extended", o.extended, "128-D descriptors (surf)");
   cmd->add_option("--threads", args->threads,
-                  "surf: TBB worker threads (the same features for any count)")
+                  "surf, xfeat: worker threads (the same features for any count)")
       ->capture_default_str();
   cmd->add_option("--repeat", args->repeat, "Runs to time (the median is printed)")
       ->capture_default_str();
@@ -96,6 +107,7 @@ void registerFeatures(CLI::App& app) {
       "CSV of keypoints and descriptors (x,y,size,angle,response,octave,laplacian,d..)");
   cmd->callback([args] {
     args->finish_extractor();
+    args->finish_model();
     runFeatures(*args);
   });
 }

@@ -18,12 +18,18 @@ namespace {
 struct LocalizeArgs {
   std::string map, sequence, detections, out;
   int threads = 1;
+  bool ratio_given = false;
   LocalizerOptions o;
 };
 
-void runLocalize(const LocalizeArgs& a) {
-  const LocalizerOptions& o = a.o;
+void runLocalize(LocalizeArgs& a) {
   const SparseMap map = loadMap(a.map);
+  // A learned map's features are matched by mutual nearest neighbours (with --ratio if given).
+  if (map.extractor.learned()) {
+    if (!a.ratio_given) a.o.matcher.ratio = MatcherOptions::mutualNearest().ratio;
+    a.o.matcher.mutual = true;
+  }
+  const LocalizerOptions& o = a.o;
   SequenceReadOptions ro;
   ro.detections_file = a.detections.empty() ? "detections.json" : "";
   const SequenceData seq = readSequence(a.sequence, ro);
@@ -75,7 +81,12 @@ void registerLocalize(CLI::App& app) {
       ->required();
   cmd->add_option("--candidates", o.candidates, "Vocabulary-tree candidates")
       ->capture_default_str();
-  cmd->add_option("--ratio", o.matcher.ratio, "Ratio-test threshold")->capture_default_str();
+  auto* ratio = cmd->add_option("--ratio", o.matcher.ratio,
+                                "Ratio-test threshold (xfeat maps: mutual nearest neighbours, "
+                                "no ratio test unless given)")
+                    ->capture_default_str();
+  cmd->add_option("--model", o.model,
+                  "xfeat maps: the ONNX model file (default: the model search, $SEMLOC_MODELS)");
   cmd->add_option("--early-break", o.early_break_landmarks,
                   "Stop matching candidates after this many landmarks (0 = off)")
       ->capture_default_str();
@@ -108,7 +119,10 @@ void registerLocalize(CLI::App& app) {
       ->capture_default_str();
   addSeedOption(cmd, {&o.seed, &o.matcher.seed}, "Seed of every random choice");
   cmd->add_flag("--force", o.force_extractor, "Allow extractor settings other than the map's");
-  cmd->callback([a] { runLocalize(*a); });
+  cmd->callback([a, ratio] {
+    a->ratio_given = ratio->count() > 0;
+    runLocalize(*a);
+  });
 }
 
 }  // namespace semloc::cli

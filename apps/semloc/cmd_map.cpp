@@ -107,7 +107,11 @@ std::function<void()> addBuildInputs(CLI::App* build, BuildArgs& args) {
       "CM,DEG: perturb the survey poses (per axis, seeded)");
   addSeedOption(build, {&o.seed, &o.matcher.seed, &o.vocabulary.seed},
                 "Seed of every random choice");
-  return finish_extractor;
+  auto finish_model = addModelOption(build, o.extractor.model, o.extractor.name, &o.matcher);
+  return [finish_extractor, finish_model] {
+    finish_extractor();
+    finish_model();
+  };
 }
 
 // map build's vocabulary, matching, triangulation, keyframe and bundle-adjustment settings.

@@ -14,6 +14,7 @@ struct RelposeArgs {
   std::string pairs_file;
   std::vector<std::string> pair;
   RelposeJob job;
+  std::function<void()> finish_model;
 
   RelposeArgs() { job.out_dir = "out/relpose"; }
 };
@@ -66,7 +67,16 @@ void registerRelpose(CLI::App& app) {
                   "Feature extractor: " + joinList(extractorNames(), " | "))
       ->capture_default_str();
   cmd->add_option("--ratio", o.matcher.ratio, "Ratio-test threshold")->capture_default_str();
-  cmd->add_flag("--mutual", o.matcher.mutual, "Keep only mutual nearest neighbours");
+  cmd->add_flag("--mutual", o.matcher.mutual,
+                "Keep only mutual nearest neighbours (xfeat: always, learned features with a "
+                "simple mutual-NN matcher, not SuperGlue)");
+  cmd->add_option("--max-features", o.extractor.max_features,
+                  "Keep the N best keypoints (0 = extractor default; xfeat: 4096)")
+      ->capture_default_str();
+  cmd->add_flag("--masked-input", o.extractor.masked_input,
+                "xfeat pre: the paper's pre-processing, one network pass per class on the masked "
+                "image, 1024 points per pass unless --max-features");
+  args->finish_model = addModelOption(cmd, o.extractor.model, o.extractor.name, &o.matcher);
   cmd->add_option("--ransac-px", o.pose.threshold_px, "RANSAC threshold in pixels")
       ->capture_default_str();
   addSeedOption(cmd, {&o.matcher.seed, &o.pose.seed},
@@ -76,6 +86,7 @@ void registerRelpose(CLI::App& app) {
   cmd->callback([args] {
     if (args->pair.empty() && args->pairs_file.empty())
       throw CLI::RequiredError("--pairs or --pair");
+    args->finish_model();
     runRelpose(*args);
   });
 }

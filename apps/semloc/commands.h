@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "semloc/matching/matcher.h"
+
 namespace semloc::cli {
 
 // Each subcommand file registers its subcommand; the callback it installs does the work and
@@ -39,6 +41,13 @@ std::string joinList(const std::vector<std::string>& items, const std::string& s
 // run without one. Call the returned function in the subcommand's callback before using them.
 std::function<void()> addExtractorOptions(CLI::App* cmd, std::string& name, int& dynamic_min,
                                           int& dynamic_max);
+
+// Binds --model (the learned extractor's model file; "" = the model search, findModel) and
+// returns a finishing step to call after addExtractorOptions' one: with a learned extractor
+// (xfeat) the matcher becomes mutual nearest neighbours (MatcherOptions::mutualNearest), with
+// the command's --ratio when given, else no ratio test. matcher may be null (no matching).
+std::function<void()> addModelOption(CLI::App* cmd, std::string& model, const std::string& name,
+                                     MatcherOptions* matcher);
 
 // Binds an optional path option (unset unless given).
 CLI::Option* addPathOption(CLI::App* cmd, const std::string& name,

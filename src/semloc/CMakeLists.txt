@@ -85,6 +85,11 @@ endforeach()
 target_link_libraries(semloc_camera PRIVATE yaml-cpp)
 target_link_libraries(semloc_estimators PRIVATE Ceres::ceres)
 
+# Learned models (features/model_path.cpp): the configured shared folder's models/ is the last
+# place searched.
+target_compile_definitions(semloc_features PRIVATE
+  SEMLOC_DEFAULT_MODEL_DIR="${SEMLOC_SHARED_DIR}/models")
+
 # Real ISS images for the synthetic benchmark's wall textures (procedural when absent).
 target_compile_definitions(semloc_synth PRIVATE
   SEMLOC_DEFAULT_TEXTURE_DIR="${SEMLOC_SHARED_DIR}/data/iss-real")

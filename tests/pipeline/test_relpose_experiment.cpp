@@ -12,6 +12,7 @@
 #include "semloc/map/map_builder.h"
 #include "semloc/map/map_file.h"
 #include "semloc/map/sparse_map.h"
+#include "semloc/pipeline/learned_rows.h"
 #include "semloc/pipeline/relpose_experiment.h"
 #include "semloc/synth/generator.h"
 #include "semloc/util/atomic_file.h"
@@ -19,6 +20,7 @@
 #include "support/cli.h"
 #include "support/survey_near.h"
 #include "support/test_paths.h"
+#include "support/xfeat_model.h"
 #include "synth/synth_test_util.h"
 
 namespace semloc {
@@ -119,6 +121,31 @@ TEST(RelposeExperiment, BaselineEstimatesAccuratelyWithAnyThreadCount) {
   EXPECT_EQ(ex.pairsCsv(), three.pairsCsv());
   EXPECT_EQ(ex.toCsv(), three.toCsv());
   EXPECT_EQ(ex.toMarkdown(), three.toMarkdown());
+}
+
+// The learned rows: XFeat with mutual nearest neighbours on the pairs the map's retrieval picks.
+TEST(RelposeExperiment, LearnedRowsUseTheSamePairs) {
+  SEMLOC_REQUIRE_XFEAT();
+  const RelposeExperiment classical = run(1);
+  RelposeExperimentOptions o;
+  o.threads = 2;
+  o.two_view.matcher = MatcherOptions::mutualNearest();
+  o.pair_extractor = ExtractorOptions::xfeat(0, test::xfeatModel().string());
+  const RelposeExperiment learned = runRelposeExperiment(fixture().map, fixture().dir / "data", o);
+  ASSERT_EQ(learned.pairs.size(), classical.pairs.size());
+  for (size_t i = 0; i < learned.pairs.size(); ++i) {
+    EXPECT_EQ(learned.pairs[i].map_frame, classical.pairs[i].map_frame);
+    EXPECT_EQ(learned.pairs[i].mode, classical.pairs[i].mode);
+  }
+  const RelposeModeStats* b = learned.find("all", "baseline");
+  ASSERT_NE(b, nullptr);
+  EXPECT_GT(b->mean_matches, 100);
+  EXPECT_EQ(pairExtractorName(learned), "xfeat");
+  const Table t = learnedComparisonTable(classical, learned);
+  const std::string c = pairExtractorName(classical);
+  EXPECT_EQ(t.row_names, (std::vector<std::string>{c + " baseline", c + " pre", c + " post",
+                                                   "xfeat baseline", "xfeat pre", "xfeat post"}));
+  EXPECT_EQ(t.cells[3][5].value, b->mean_matches);
 }
 
 TEST(RelposeExperiment, FilesCommandLineAndBadInput) {

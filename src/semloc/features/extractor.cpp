@@ -6,6 +6,7 @@
 #include "semloc/features/opencv_extractor.h"
 #include "semloc/features/surf/dynamic_threshold.h"
 #include "semloc/features/surf/surf_extractor.h"
+#include "semloc/features/xfeat/xfeat_extractor.h"
 #include "semloc/util/error.h"
 
 namespace semloc {
@@ -28,6 +29,17 @@ void ExtractorOptions::Check() const {
   require(!dynamic() || name == "surf", "dynamic threshold " + range +
                                             ": only the surf extractor has one, not '" + name +
                                             "' (use off)");
+  require(!masked_input || name == "xfeat",
+          "masked input (the network on the masked image) is for xfeat only, not '" + name + "'");
+  require(name != "xfeat" || threshold < 1, "xfeat: threshold (heat-map peak) must be < 1");
+}
+
+ExtractorOptions ExtractorOptions::xfeat(int top_k, const std::string& model) {
+  ExtractorOptions o;
+  o.name = "xfeat";
+  o.max_features = top_k;
+  o.model = model;
+  return o;
 }
 
 ExtractorOptions ExtractorOptions::surfDynamic() {
@@ -67,13 +79,15 @@ void parseDynamicRange(const std::string& text, int& min, int& max) {
 }
 
 nlohmann::json ExtractorOptions::toJson() const {
-  return {{"name", name},
-          {"max_features", max_features},
-          {"threshold", threshold},
-          {"upright", upright},
-          {"extended", extended},
-          {"dynamic_min", dynamic_min},
-          {"dynamic_max", dynamic_max}};
+  nlohmann::json j = {{"name", name},
+                      {"max_features", max_features},
+                      {"threshold", threshold},
+                      {"upright", upright},
+                      {"extended", extended},
+                      {"dynamic_min", dynamic_min},
+                      {"dynamic_max", dynamic_max}};
+  if (masked_input) j["masked_input"] = true;
+  return j;
 }
 
 ExtractorOptions ExtractorOptions::fromJson(const nlohmann::json& j) {
@@ -85,15 +99,17 @@ ExtractorOptions ExtractorOptions::fromJson(const nlohmann::json& j) {
   o.extended = j.value("extended", o.extended);
   o.dynamic_min = j.value("dynamic_min", o.dynamic_min);
   o.dynamic_max = j.value("dynamic_max", o.dynamic_max);
+  o.masked_input = j.value("masked_input", o.masked_input);
   o.Check();
   return o;
 }
 
-std::vector<std::string> extractorNames() { return {"sift", "orb", "akaze", "surf"}; }
+std::vector<std::string> extractorNames() { return {"sift", "orb", "akaze", "surf", "xfeat"}; }
 
 std::unique_ptr<FeatureExtractor> createExtractor(const ExtractorOptions& options) {
   options.Check();
   if (options.name == "surf") return std::make_unique<SurfExtractor>(options);
+  if (options.name == "xfeat") return std::make_unique<XFeatExtractor>(options);
   return std::make_unique<OpenCvExtractor>(options);
 }
 

@@ -21,8 +21,8 @@ struct Features {
 
 // Settings of a feature extractor. Every field has a default; `name` selects the algorithm.
 struct ExtractorOptions {
-  std::string name = "sift";  // sift | orb | akaze | surf
-  int max_features = 0;       // sift/orb: keep the N best (0 = all for sift, 5000 for orb)
+  std::string name = "sift";  // sift | orb | akaze | surf | xfeat
+  int max_features = 0;       // keep the N best (0 = all for sift, 5000 for orb, 4096 for xfeat)
   double threshold = -1;      // algorithm's own detector threshold; < 0 = its default
   bool upright = false;       // no orientation (where the algorithm supports it)
   bool extended = false;      // 128-D descriptor (surf)
@@ -30,11 +30,20 @@ struct ExtractorOptions {
   // dynamic_max]. Both 0 = off (the fixed threshold); otherwise 0 < dynamic_min <= dynamic_max.
   int dynamic_min = 0;
   int dynamic_max = 0;
+  // xfeat (learned, XFeat): the ONNX model file ("" = the model search, features/model_path.h;
+  // a run-time location, not saved by toJson) and the paper's pre-processing (masked_input: the
+  // network runs on the masked image; false = the mask selects keypoints after the network).
+  std::string model = "";
+  bool masked_input = false;
 
   // The paper's (Astrobee's) extractor: surf with the dynamic threshold at its default bounds
   // (surf::DynamicThresholdOptions: 1000..5000 features). The default of the maps of
   // `semloc map build` and `semloc demo`.
   static ExtractorOptions surfDynamic();
+  // XFeat with top-k `top_k` (learned features; matched by mutual nearest neighbour,
+  // MatcherOptions::mutualNearest).
+  static ExtractorOptions xfeat(int top_k = 0, const std::string& model = "");
+  bool learned() const { return name == "xfeat"; }
 
   bool dynamic() const { return dynamic_min != 0 || dynamic_max != 0; }
   void Check() const;  // throws OptionError

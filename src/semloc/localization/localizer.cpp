@@ -44,7 +44,9 @@ Localizer::Localizer(const SparseMap& map, const LocalizerOptions& options)
   require(!map_.vocabulary.empty(), "localizer: the map has no vocabulary (retrieval needs one)");
   impl_->strategy = modeStrategy(options_.mode);
   impl_->classes = {map_.classes.staticMask(), map_.classes.movableMask()};
-  impl_->extractor = createExtractor(map_.extractor);
+  ExtractorOptions extractor = map_.extractor;
+  if (!options_.model.empty()) extractor.model = options_.model;
+  impl_->extractor = createExtractor(extractor);
   if (impl_->strategy.needsAllLandmarks())
     impl_->all_landmarks = buildLandmarkIndexes(map_, std::nullopt, options_.matcher);
   impl_->per_class = impl_->strategy.static_landmarks && options_.per_class_ratio;

@@ -26,6 +26,7 @@ nlohmann::json LocalizerOptions::toJson() const {
   return {{"mode", localizationModeName(mode)},
           {"candidates", candidates},
           {"ratio", matcher.ratio},
+          {"mutual", matcher.mutual},
           {"flann_trees", matcher.flann_trees},
           {"flann_checks", matcher.flann_checks},
           {"per_class_ratio", per_class_ratio},

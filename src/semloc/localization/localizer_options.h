@@ -40,6 +40,9 @@ struct LocalizerOptions {
   double fallback_agreement = 0.5;
   uint64_t seed = 0;             // per-query RANSAC seed (the batch runner mixes in the frame)
   bool force_extractor = false;  // allow extractor settings other than the map's
+  // A learned extractor's model file for the query features ("" = the model search,
+  // features/model_path.h); the map's extractor settings are kept otherwise.
+  std::string model = "";
   // Fill LocalizationResult's picture fields (query keypoints, best map frame, its 2D-2D
   // correspondences). Off by default: the hot path is unchanged.
   bool keep_matches = false;

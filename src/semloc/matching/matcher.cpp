@@ -16,6 +16,13 @@ void MatcherOptions::Check() const {
   require(flann_checks >= 1, "matcher: flann_checks must be >= 1");
 }
 
+MatcherOptions MatcherOptions::mutualNearest(double ratio) {
+  MatcherOptions o;
+  o.ratio = ratio;
+  o.mutual = true;
+  return o;
+}
+
 namespace {
 
 std::mutex& flannMutex() {
@@ -103,7 +110,8 @@ FrameMatcher::FrameMatcher(const cv::Mat& train, int norm, const MatcherOptions&
       part->sub = sub;
     } else {
       sub.convertTo(part->sub, CV_32F);
-      if (part->sub.rows > 0) part->index = buildFloatIndex(part->sub, options_);
+      if (part->sub.rows > 0 && !options_.brute_force)
+        part->index = buildFloatIndex(part->sub, options_);
     }
     parts_.push_back(std::move(part));
   }
@@ -131,10 +139,12 @@ void FrameMatcher::knn(const cv::Mat& query, const std::vector<int8_t>& query_si
     const int k = std::min(2, part.sub.rows);
     cv::Mat idx(q.rows, 2, CV_32S, cv::Scalar(-1));
     cv::Mat dist(q.rows, 2, CV_32F, cv::Scalar(std::numeric_limits<float>::max()));
-    if (binary) {
-      cv::BFMatcher bf(norm_);
+    if (binary || options_.brute_force) {
+      cv::BFMatcher bf(binary ? norm_ : cv::NORM_L2);
       std::vector<std::vector<cv::DMatch>> found;
-      bf.knnMatch(q, part.sub, found, k);
+      cv::Mat qm = q;
+      if (!binary) q.convertTo(qm, CV_32F);
+      bf.knnMatch(qm, part.sub, found, k);
       for (int i = 0; i < q.rows; ++i)
         for (size_t j = 0; j < found[i].size(); ++j) {
           idx.at<int>(i, static_cast<int>(j)) = found[i][j].trainIdx;

@@ -20,6 +20,12 @@ struct MatcherOptions {
   // When both sides carry Laplacian signs (SURF), only pairs of the same sign are candidates:
   // each sign class is matched separately (its own index) and the results merged.
   bool laplacian_sign = true;
+  // Exact (brute-force) search for float descriptors instead of FLANN's kd-trees.
+  bool brute_force = false;
+
+  // Learned features' rule (XFeat's own): mutual nearest neighbours, no ratio test (ratio 1 keeps
+  // every pair whose best is strictly closer than its second; give a ratio < 1 to add one).
+  static MatcherOptions mutualNearest(double ratio = 1.0);
 
   void Check() const;
 };

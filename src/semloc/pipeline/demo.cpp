@@ -6,12 +6,15 @@
 #include <optional>
 #include <sstream>
 
+#include "semloc/features/model_path.h"
+#include "semloc/features/xfeat/xfeat_model.h"
 #include "semloc/io/dataset.h"
 #include "semloc/localization/sequence_localizer.h"
 #include "semloc/map/map_file.h"
 #include "semloc/map/map_ops.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/pipeline/demo_report.h"
+#include "semloc/pipeline/learned_rows.h"
 #include "semloc/pipeline/relpose_experiment.h"
 #include "semloc/pipeline/run_tables.h"
 #include "semloc/synth/generator.h"
@@ -75,6 +78,11 @@ MapBuildOptions DemoOptions::mapOptions() const {
   m.extractor.name = features;
   m.extractor.dynamic_min = dynamic_min;
   m.extractor.dynamic_max = dynamic_max;
+  m.extractor.model = model;
+  if (m.extractor.learned()) {
+    m.matcher.ratio = MatcherOptions::mutualNearest().ratio;
+    m.matcher.mutual = true;
+  }
   m.seed = seed;
   m.matcher.seed = seed;
   m.vocabulary.seed = seed;
@@ -92,6 +100,7 @@ nlohmann::json DemoOptions::toJson() const {
           {"dynamic_min", dynamic_min},
           {"dynamic_max", dynamic_max},
           {"modes", modes},
+          {"learned", learned},
           {"threads", threads},
           {"synth", synthOptions().toJson()},
           {"map", mapOptions().toJson()}};
@@ -172,7 +181,8 @@ std::vector<DemoRun> localizeAll(const DemoOptions& o, const SparseMap& full,
   std::vector<DemoRun> records;
   size_t done = 0;
   for (const auto& mode_name : o.modes) {
-    const LocalizerOptions lo = demoLocalizerOptions(o.seed, mode_name);
+    LocalizerOptions lo = demoLocalizerOptions(o.seed, mode_name, full.extractor.learned());
+    lo.model = o.model;
     const bool on_semantic = lo.mode == LocalizationMode::kSemantic;
     const Localizer localizer(on_semantic ? semantic : full, lo);
     for (size_t si = 0; si < sequences.size(); ++si) {
@@ -211,6 +221,41 @@ RelposeExperiment relposeOnFullMap(const DemoOptions& o, const SparseMap& full,
   const RelposeExperiment relpose = runRelposeExperiment(full, dataset, ro, rp);
   writeRelposeTables(relpose, o.out / "results");
   return relpose;
+}
+
+// Stage 4b: the learned rows, XFeat (top-4096, mutual nearest neighbours) on the same pairs
+// (retrieval by the full map), written to results/learned/. Empty, with a note, without the model.
+std::optional<RelposeExperiment> relposeLearned(const DemoOptions& o, const SparseMap& full,
+                                                const fs::path& dataset,
+                                                const std::vector<std::string>& sequences,
+                                                const DemoProgress& progress, std::string& note) {
+  if (!o.learned || full.extractor.learned()) return std::nullopt;
+  if (!modelAvailable(xfeat::kModelFileName, o.model)) {
+    note = "XFeat model " + std::string(xfeat::kModelFileName) +
+           " not found (--model, $SEMLOC_MODELS, models/, ../shared/models/): the learned rows "
+           "of the relative-pose experiment are left out.";
+    return std::nullopt;
+  }
+  RelposeExperimentOptions ro;
+  ro.sequences = sequences;
+  ro.threads = o.threads;
+  ro.two_view.matcher = MatcherOptions::mutualNearest();
+  ro.two_view.matcher.seed = o.seed;
+  ro.pair_extractor = ExtractorOptions::xfeat(0, o.model);
+  RelposeProgress rp;
+  if (progress) rp = [&progress](size_t d, size_t t) { progress("relpose xfeat", d, t); };
+  RelposeExperiment relpose = runRelposeExperiment(full, dataset, ro, rp);
+  writeRelposeTables(relpose, o.out / "results" / "learned");
+  return relpose;
+}
+
+// The learned rows as printed: the note, the comparison table and XFeat's own tables.
+std::string learnedMarkdown(const RelposeExperiment& classical,
+                            const std::optional<RelposeExperiment>& learned) {
+  if (!learned) return "";
+  return "## Relative pose, learned features (XFeat)\n\n" + std::string(kLearnedRowsNote) + "\n\n" +
+         learnedComparisonTable(classical, *learned).toMarkdown() + "\n" + learned->toMarkdown() +
+         "\n";
 }
 
 // What the report shows besides the tables: settings, the scene, both maps' summaries and the
@@ -259,13 +304,18 @@ DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
 
   const RelposeExperiment relpose = relposeOnFullMap(o, full, dataset, res.sequences, progress);
   res.stages.push_back({"relpose", stage.lapSeconds()});
+  std::string learned_note;
+  const std::optional<RelposeExperiment> learned =
+      relposeLearned(o, full, dataset, res.sequences, progress, learned_note);
+  if (learned) res.stages.push_back({"relpose xfeat", stage.lapSeconds()});
+  if (!learned_note.empty()) res.notes.push_back(learned_note);
 
   // Stage 5: evaluation tables.
   const LocalizationRuns evaluated = evaluateRuns(runs, dataset);
   writeLocalizationTables(evaluated, o.out / "results");
   res.tables_markdown = "## Relocalization\n\n" + evaluated.toMarkdown() +
                         "\n## Relative pose\n\n" + relpose.toMarkdown() + "\n" +
-                        semanticVersusBaseline(evaluated);
+                        learnedMarkdown(relpose, learned) + semanticVersusBaseline(evaluated);
   res.stages.push_back({"evaluate", stage.lapSeconds()});
 
   // Stage 6: the report.
@@ -273,6 +323,8 @@ DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
   DemoReportInputs ri = reportInputs(o, dataset, maps, full, semantic, sequences, records);
   ri.runs = evaluated;
   ri.relpose = relpose;
+  ri.relpose_learned = learned;
+  ri.learned_note = learned_note;
   res.report = o.out / "report" / "index.html";
   fs::create_directories(res.report.parent_path());
   res.stages.push_back({"report", stage.lapSeconds()});

@@ -36,6 +36,10 @@ struct DemoOptions {
   int dynamic_min = ExtractorOptions::surfDynamic().dynamic_min;
   int dynamic_max = ExtractorOptions::surfDynamic().dynamic_max;
   std::vector<std::string> modes = localizationModeNames();  // every mode
+  // The learned rows of the relative-pose experiment (XFeat + mutual nearest neighbours on the
+  // same pairs) when the model is found (features/model_path.h); left out with a note otherwise.
+  bool learned = true;
+  std::string model = "";    // the XFeat model file ("" = the model search)
   int threads = 0;           // 0 = all cores; the results do not depend on it
   bool reuse = false;        // keep OUT/dataset and OUT/maps when their settings match
   std::string command_line;  // shown in the report
@@ -56,7 +60,8 @@ struct DemoResult {
   std::vector<std::string> sequences, modes;
   std::vector<DemoStage> stages;
   double total_seconds = 0;
-  std::string tables_markdown;  // localization and relative-pose tables, as printed
+  std::string tables_markdown;     // localization and relative-pose tables, as printed
+  std::vector<std::string> notes;  // what was left out and why (e.g. no XFeat model)
   nlohmann::json toJson() const;
 };
 

@@ -7,6 +7,7 @@
 
 #include "semloc/io/image.h"
 #include "semloc/io/trajectory.h"
+#include "semloc/pipeline/learned_rows.h"
 #include "semloc/report/html_report.h"
 #include "semloc/util/random.h"
 
@@ -37,11 +38,15 @@ uint64_t frameSeed(uint64_t seed, size_t frame) {
   return mix(seed, static_cast<uint64_t>(frame));
 }
 
-LocalizerOptions demoLocalizerOptions(uint64_t seed, const std::string& mode) {
+LocalizerOptions demoLocalizerOptions(uint64_t seed, const std::string& mode, bool learned) {
   LocalizerOptions lo;
   lo.mode = localizationModeFromName(mode);
   lo.seed = seed;
   lo.matcher.seed = seed;
+  if (learned) {
+    lo.matcher.ratio = MatcherOptions::mutualNearest().ratio;
+    lo.matcher.mutual = true;
+  }
   return lo;
 }
 
@@ -81,7 +86,7 @@ std::vector<MatchFigureInput> demoMatchFigures(const std::vector<std::string>& m
       }
     }
     const SparseMap& map = which == LocalizationMode::kSemantic ? semantic : full;
-    LocalizerOptions lo = demoLocalizerOptions(seed, mode);
+    LocalizerOptions lo = demoLocalizerOptions(seed, mode, map.extractor.learned());
     lo.keep_matches = true;
     const Localizer localizer(map, lo);
     for (const auto& [pick, label] : {std::pair{best, "best"}, std::pair{worst, "worst"}}) {
@@ -273,6 +278,14 @@ void addRelposeSection(HtmlReport& rep, const DemoReportInputs& in) {
   rep.addSvg(relativeRotationErrorCdf(rrot, "Relative rotation error"),
              "CDF of the relative rotation error per mode (every pair).");
   for (const auto& t : in.relpose.tables()) rep.addTable(t);
+  if (in.relpose_learned) {
+    rep.addSection("Learned features (XFeat) on the same pairs", 3);
+    rep.addParagraph(kLearnedRowsNote);
+    rep.addTable(learnedComparisonTable(in.relpose, *in.relpose_learned));
+    for (const auto& t : in.relpose_learned->tables()) rep.addTable(t);
+  } else if (!in.learned_note.empty()) {
+    rep.addParagraph(in.learned_note);
+  }
 }
 
 // Matches of the best and the worst frames.

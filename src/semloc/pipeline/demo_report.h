@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,11 +20,15 @@ namespace semloc {
 struct DemoReportInputs {
   DemoOptions options;
   std::vector<DemoStage> stages;
-  nlohmann::json scene;                        // dataset/scene.json
-  nlohmann::json full_map, semantic_map;       // mapInfo() of both maps
-  std::filesystem::path dataset_dir;           // for the ground-truth trajectories
-  LocalizationRuns runs;                       // evaluated localization runs
-  RelposeExperiment relpose;                   // the relative-pose experiment
+  nlohmann::json scene;                   // dataset/scene.json
+  nlohmann::json full_map, semantic_map;  // mapInfo() of both maps
+  std::filesystem::path dataset_dir;      // for the ground-truth trajectories
+  LocalizationRuns runs;                  // evaluated localization runs
+  RelposeExperiment relpose;              // the relative-pose experiment
+  // The learned rows (XFeat + mutual nearest neighbours on the same pairs), when the model was
+  // found; `learned_note` says why they are absent otherwise.
+  std::optional<RelposeExperiment> relpose_learned;
+  std::string learned_note;
   std::string trajectory_sequence = "td_yaw";  // the x/y/z and yaw figures (the paper's tb_yaw)
   std::vector<MatchFigureInput> match_figures;
 };
@@ -36,7 +41,8 @@ struct DemoRun {
 };
 
 // The demo's localizer settings for a mode (defaults, seeded).
-LocalizerOptions demoLocalizerOptions(uint64_t seed, const std::string& mode);
+// learned: the map's extractor is learned (xfeat): mutual nearest neighbours, no ratio test.
+LocalizerOptions demoLocalizerOptions(uint64_t seed, const std::string& mode, bool learned = false);
 
 // The report's match pictures: for baseline and semantic (when run), the best frame (within the
 // bounds, most inliers) and the worst (largest error among localized frames, else the frame with

@@ -101,6 +101,7 @@ void RelposeExperimentOptions::Check() const {
   TwoViewOptions o = two_view;
   o.extractor = {};
   o.Check();
+  if (pair_extractor) pair_extractor->Check();
 }
 
 nlohmann::json RelposeModeStats::toJson() const {
@@ -233,9 +234,10 @@ TwoViewImage mapFrameImage(const SparseMap& map, const ExperimentData& d, int f,
 }
 
 // One pair in one mode: the two-view pipeline and its evaluation against the true pose.
-void runPairMode(const SparseMap& map, const TwoViewImage& query, const TwoViewImage& ref,
-                 const Rigid3& T_ref_query, TwoViewOptions o, RelposeExperimentPair& p) {
-  o.extractor = map.extractor;
+void runPairMode(const ExtractorOptions& extractor, const SparseMap& map, const TwoViewImage& query,
+                 const TwoViewImage& ref, const Rigid3& T_ref_query, TwoViewOptions o,
+                 RelposeExperimentPair& p) {
+  o.extractor = extractor;
   const TwoViewResult r = runTwoView(query, ref, map.classes, o);
   p.keypoints_query = static_cast<int>(r.features0.size());
   p.keypoints_map = static_cast<int>(r.features1.size());
@@ -272,8 +274,18 @@ double runQuery(const SparseMap& map, const ExperimentData& d, const QueryJob& j
   if (hits.empty()) return ms;
   const int f = hits.front().frame;
   Features ref_features;
-  const TwoViewImage ref = mapFrameImage(map, d, f, ref_features);
+  TwoViewImage ref = mapFrameImage(map, d, f, ref_features);
   query.unmasked = &qfeat;  // extracted for retrieval: baseline and post reuse it
+  const ExtractorOptions& extractor =
+      options.pair_extractor ? *options.pair_extractor : map.extractor;
+  Features pair_query, pair_ref;  // another extractor: its whole-image features, once per pair
+  if (options.pair_extractor) {
+    const auto ex = createExtractor(extractor);
+    pair_query = ex->extract(query.gray, cv::Mat());
+    pair_ref = ex->extract(ref.gray, cv::Mat());
+    query.unmasked = &pair_query;
+    ref.unmasked = &pair_ref;
+  }
   const SequenceFrame& sf = d.survey.frames[d.survey_of_frame.at(static_cast<size_t>(f))];
   const Rigid3 T_ref_query = relativePose(*qf.T_world_cam, *sf.T_world_cam);
   for (size_t m = 0; m < modes.size(); ++m) {
@@ -284,7 +296,7 @@ double runQuery(const SparseMap& map, const ExperimentData& d, const QueryJob& j
     p.baseline_m = T_ref_query.translation().norm();
     TwoViewOptions o = options.two_view;
     o.mode = options.modes[m];
-    runPairMode(map, query, ref, T_ref_query, o, p);
+    runPairMode(extractor, map, query, ref, T_ref_query, o, p);
   }
   return ms;
 }
@@ -306,16 +318,21 @@ void addStats(RelposeExperiment& ex) {
 
 nlohmann::json experimentSettings(const SparseMap& map, const RelposeExperimentOptions& options,
                                   size_t query_frames) {
-  return {{"extractor", map.extractor.toJson()},
-          {"static_only", options.two_view.static_only},
-          {"matcher_ratio", options.two_view.matcher.ratio},
-          {"epipolar_threshold", options.two_view.correct.epipolar_threshold},
-          {"rotation_only_baseline_m", options.two_view.correct.rotation_only_baseline},
-          {"accurate_rotation_deg", options.two_view.accurate_rotation_deg},
-          {"accurate_heading_deg", options.two_view.accurate_heading_deg},
-          {"max_frames", options.max_frames},
-          {"query_frames", query_frames},
-          {"map_frames", map.frames.size()}};
+  nlohmann::json j = {{"extractor", map.extractor.toJson()},
+                      {"static_only", options.two_view.static_only},
+                      {"matcher_ratio", options.two_view.matcher.ratio},
+                      {"epipolar_threshold", options.two_view.correct.epipolar_threshold},
+                      {"rotation_only_baseline_m", options.two_view.correct.rotation_only_baseline},
+                      {"accurate_rotation_deg", options.two_view.accurate_rotation_deg},
+                      {"accurate_heading_deg", options.two_view.accurate_heading_deg},
+                      {"max_frames", options.max_frames},
+                      {"query_frames", query_frames},
+                      {"map_frames", map.frames.size()}};
+  if (options.pair_extractor) {
+    j["pair_extractor"] = options.pair_extractor->toJson();
+    j["matcher_mutual"] = options.two_view.matcher.mutual;
+  }
+  return j;
 }
 
 // Runs one(j) for j in [0, n) on `threads` workers (TBB; 0 = all cores, 1 = this thread).

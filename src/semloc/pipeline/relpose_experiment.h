@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,10 @@ struct RelposeExperimentOptions {
   TwoViewOptions two_view;
   int max_frames = 0;  // per sequence, evenly spaced (first and last kept); 0 = every frame
   int threads = 0;     // TBB workers over frames (0 = all cores); results do not depend on it
+  // The two-view extractor when it differs from the map's (the learned rows: xfeat with
+  // two_view.matcher = MatcherOptions::mutualNearest()). Retrieval still uses the map's extractor
+  // and vocabulary, so the query-map pairs are those of the map's own experiment.
+  std::optional<ExtractorOptions> pair_extractor;
 
   void Check() const;  // throws OptionError
 };

@@ -52,11 +52,36 @@ void keepLabelled(Features& f, std::vector<LabelSet>& labels) {
   labels = std::move(kept);
 }
 
+// The paper's pre-processing for a learned extractor (ExtractorOptions::masked_input): one
+// network pass per class on the image masked to that class's boxes, a fixed number of points per
+// pass; each keypoint carries the one class of its pass.
+void perClassFeatures(const TwoViewImage& img, const FeatureExtractor& extractor,
+                      uint64_t class_filter, Features& features, std::vector<LabelSet>& labels) {
+  features = Features{};
+  features.descriptors = cv::Mat(0, 0, CV_32F);
+  labels.clear();
+  for (int c = 0; c < 64; ++c) {
+    if (!hasLabel(class_filter, c)) continue;
+    const cv::Mat mask = maskForClass(img.detections, img.gray.size(), c);
+    if (cv::countNonZero(mask) == 0) continue;
+    const Features f = extractor.extract(img.gray, mask);
+    features.norm = f.norm;
+    features.keypoints.insert(features.keypoints.end(), f.keypoints.begin(), f.keypoints.end());
+    if (features.descriptors.empty())
+      features.descriptors = f.descriptors.clone();
+    else if (!f.descriptors.empty())
+      cv::vconcat(features.descriptors, f.descriptors, features.descriptors);
+    labels.insert(labels.end(), f.size(), LabelSet{1} << c);
+  }
+}
+
 // Features of one image: the `pre` mode detects inside the union of its boxes (and drops
-// keypoints that drifted out of every box); the others use the image's whole-image features
-// when given, else extract them.
+// keypoints that drifted out of every box), or per class for masked_input; the others use the
+// image's whole-image features when given, else extract them.
 void twoViewFeatures(const TwoViewImage& img, const FeatureExtractor& extractor, bool masked,
                      uint64_t class_filter, Features& features, std::vector<LabelSet>& labels) {
+  if (masked && extractor.options().masked_input)
+    return perClassFeatures(img, extractor, class_filter, features, labels);
   const cv::Mat mask =
       masked ? maskFromDetections(img.detections, img.gray.size(), class_filter) : cv::Mat();
   features = !masked && img.unmasked ? *img.unmasked : extractor.extract(img.gray, mask);
