@@ -52,15 +52,15 @@ TEST(XFeatDecode, HeatmapIsThePixelShuffledSoftmax) {
 
 TEST(XFeatDecode, PeaksAreLocalMaximaInsideTheValidArea) {
   NetworkOutput o = flatOutput();
-  addPeak(o, 100, 100, 20.f);
-  addPeak(o, 102, 101, 15.f);  // inside the first one's 5x5 window: suppressed
+  addPeak(o, 103, 100, 20.f);
+  addPeak(o, 105, 101, 15.f);  // inside the first one's 5x5 window (next cell): suppressed
   addPeak(o, 300, 200, 18.f);
   addPeak(o, 600, 400, 19.f);
   cv::Mat valid(kInputHeight, kInputWidth, CV_8UC1, cv::Scalar(255));
   valid(cv::Rect(550, 350, 90, 130)).setTo(0);  // masks the third
   const auto kps = detectKeypoints(o, valid, {});
   ASSERT_EQ(kps.size(), 2u);
-  EXPECT_EQ(kps[0].pt, cv::Point2f(100, 100));  // best first
+  EXPECT_EQ(kps[0].pt, cv::Point2f(103, 100));  // best first
   EXPECT_EQ(kps[1].pt, cv::Point2f(300, 200));
   DecodeOptions one;
   one.top_k = 1;
