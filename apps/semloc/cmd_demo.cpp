@@ -34,6 +34,8 @@ std::string commandLine(const DemoOptions& o) {
   if (o.modes != d.modes) line += " --modes " + joinList(o.modes, ",");
   if (o.textures != d.textures) line += " --textures " + o.textures;
   if (o.threads != d.threads) line += " --threads " + std::to_string(o.threads);
+  if (!o.learned) line += " --no-learned";
+  if (!o.model.empty()) line += " --model " + o.model;
   if (o.reuse) line += " --reuse";
   return line;
 }
@@ -41,6 +43,7 @@ std::string commandLine(const DemoOptions& o) {
 void runDemoCommand(DemoOptions o) {
   o.command_line = commandLine(o);
   const DemoResult r = runDemo(o, stageProgress("demo"));
+  for (const auto& note : r.notes) std::cerr << "semloc demo: " << note << "\n";
   std::cout << r.tables_markdown;
   std::cout << "\nstage                 seconds\n";
   for (const auto& s : r.stages)
@@ -79,6 +82,13 @@ void registerDemo(CLI::App& app) {
                   "Wall textures: a folder of images, or 'procedural' (default: the ISS images "
                   "shipped in share/semloc/data/iss-real)");
   cmd->add_option("--threads", o.threads, "Worker threads (0 = all cores)")->capture_default_str();
+  cmd->add_flag("--learned,!--no-learned", o.learned,
+                "Relative pose: also the learned rows (XFeat + mutual NN on the same pairs; left "
+                "out with a message when the model is not found)")
+      ->capture_default_str();
+  cmd->add_option("--model", o.model,
+                  "The XFeat ONNX model (default: $SEMLOC_MODELS/, models/, ../shared/models/, "
+                  "the configured shared folder's models/)");
   cmd->add_flag("--reuse", o.reuse,
                 "Keep OUT/dataset and OUT/maps when they were made with the same settings");
   cmd->callback([a] {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "semloc/pipeline/class_passes.h"
+#include "semloc/matching/matcher.h"
 
 namespace semloc::cli {
 
@@ -46,6 +47,12 @@ std::function<void()> addExtractorOptions(CLI::App* cmd, std::string& name, int&
 // `scope` prefixes the help texts (e.g. "--relpose: ").
 void addPrePassOptions(CLI::App* cmd, semloc::PrePasses& passes, int& budget,
                        const std::string& scope = "");
+// Binds --model (the learned extractor's model file; "" = the model search, findModel) and
+// returns a finishing step to call after addExtractorOptions' one: with a learned extractor
+// (xfeat) the matcher becomes mutual nearest neighbours (MatcherOptions::mutualNearest), with
+// the command's --ratio when given, else no ratio test. matcher may be null (no matching).
+std::function<void()> addModelOption(CLI::App* cmd, std::string& model, const std::string& name,
+                                     MatcherOptions* matcher);
 
 // Binds an optional path option (unset unless given).
 CLI::Option* addPathOption(CLI::App* cmd, const std::string& name,

@@ -38,6 +38,10 @@ struct DemoOptions {
   std::vector<std::string> modes = localizationModeNames();  // every mode
   // Wall textures of the dataset (SynthOptions::texture_dir): "" = the shipped ISS images.
   std::string textures;
+  // The learned rows of the relative-pose experiment (XFeat + mutual nearest neighbours on the
+  // same pairs) when the model is found (features/model_path.h); left out with a note otherwise.
+  bool learned = true;
+  std::string model = "";    // the XFeat model file ("" = the model search)
   int threads = 0;           // 0 = all cores; the results do not depend on it
   bool reuse = false;        // keep OUT/dataset and OUT/maps when their settings match
   std::string command_line;  // shown in the report
@@ -58,7 +62,8 @@ struct DemoResult {
   std::vector<std::string> sequences, modes;
   std::vector<DemoStage> stages;
   double total_seconds = 0;
-  std::string tables_markdown;  // localization and relative-pose tables, as printed
+  std::string tables_markdown;     // localization and relative-pose tables, as printed
+  std::vector<std::string> notes;  // what was left out and why (e.g. no XFeat model)
   nlohmann::json toJson() const;
 };
 
