@@ -12,3 +12,7 @@ add_dependencies(semloc_tests semloc_cli)
 gtest_discover_tests(semloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 include(layers.cmake)
+
+# The bag writer includes ROS 1's message headers, which need C++17 (see src/semloc/CMakeLists.txt).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/support/bag_writer.cpp
+                            PROPERTIES COMPILE_OPTIONS -std=c++17)

@@ -238,11 +238,13 @@ void registerVocabTrain(CLI::App& app) {
 }  // namespace
 
 void registerMap(CLI::App& app) {
-  auto* map_cmd = app.add_subcommand("map", "Sparse maps: build, info, prune");
+  auto* map_cmd =
+      app.add_subcommand("map", "Sparse maps: build, info, prune, label, import and export");
   map_cmd->require_subcommand(1);
   registerMapBuild(map_cmd);
   registerMapInfo(map_cmd);
   registerMapPrune(map_cmd);
+  registerMapIo(map_cmd);
   registerVocabTrain(app);
 }
 

@@ -22,10 +22,13 @@ void registerVersion(CLI::App& app);
 void registerRelpose(CLI::App& app);
 void registerEval(CLI::App& app);
 void registerMap(CLI::App& app);  // map build | info | prune, vocab train
+// map label | export-colmap | from-colmap (cmd_map_io.cpp), called by registerMap.
+void registerMapIo(CLI::App* map_cmd);
 void registerSynth(CLI::App& app);
 void registerFeatures(CLI::App& app);
 void registerLocalize(CLI::App& app);
 void registerDemo(CLI::App& app);
+void registerDataset(CLI::App& app);  // dataset from-bag
 
 // Splits a comma-separated list, dropping empty items.
 std::vector<std::string> splitList(const std::string& s);

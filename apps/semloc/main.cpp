@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   semloc::cli::registerFeatures(app);
   semloc::cli::registerLocalize(app);
   semloc::cli::registerDemo(app);
+  semloc::cli::registerDataset(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

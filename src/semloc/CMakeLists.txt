@@ -49,6 +49,7 @@ semloc_layer(io DEPS camera features geometry semantic util)
 semloc_layer(map DEPS camera estimators features geometry io matching retrieval semantic util)
 semloc_layer(synth DEPS camera features geometry io semantic util)
 semloc_layer(report DEPS io semantic util)
+semloc_layer(bag DEPS camera geometry io synth util)
 semloc_layer(evaluation DEPS camera estimators geometry io map util)
 semloc_layer(localization
   DEPS camera estimators features geometry io map matching retrieval semantic util)
@@ -84,6 +85,42 @@ foreach(folder features map localization pipeline)
 endforeach()
 target_link_libraries(semloc_camera PRIVATE yaml-cpp)
 target_link_libraries(semloc_estimators PRIVATE Ceres::ceres)
+
+# ROS1 bags (semloc dataset from-bag): Debian's librosbag-storage-dev, libsensor-msgs-dev and
+# libgeometry-msgs-dev. Without them bag/ builds and says so at run time (SEMLOC_HAVE_ROSBAG=0).
+# The libraries are linked by name: Debian's rosbag_storage.pc requires pluginlib, which reading
+# bags does not need.
+find_path(SEMLOC_ROSBAG_INCLUDE rosbag/bag.h)
+find_path(SEMLOC_SENSOR_MSGS_INCLUDE sensor_msgs/Image.h)
+find_path(SEMLOC_GEOMETRY_MSGS_INCLUDE geometry_msgs/PoseStamped.h)
+# rosbag/bag.h includes pluginlib (Debian ships ROS 2's, with its headers one folder deeper).
+set(SEMLOC_ROSBAG_INCLUDES "")
+foreach(dep pluginlib class_loader rcpputils rcutils ament_index_cpp)
+  find_path(SEMLOC_${dep}_INCLUDE ${dep} PATH_SUFFIXES ${dep} NO_DEFAULT_PATH
+            PATHS /usr/include/${dep} /usr/local/include/${dep})
+  list(APPEND SEMLOC_ROSBAG_INCLUDES ${SEMLOC_${dep}_INCLUDE})
+endforeach()
+set(SEMLOC_ROSBAG_LIBS "")
+foreach(lib rosbag_storage roslz4 roscpp_serialization rostime cpp_common console_bridge
+            boost_filesystem)
+  find_library(SEMLOC_LIB_${lib} ${lib})
+  list(APPEND SEMLOC_ROSBAG_LIBS ${SEMLOC_LIB_${lib}})
+endforeach()
+if(SEMLOC_ROSBAG_INCLUDE AND SEMLOC_SENSOR_MSGS_INCLUDE AND SEMLOC_GEOMETRY_MSGS_INCLUDE
+   AND NOT "${SEMLOC_ROSBAG_LIBS};${SEMLOC_ROSBAG_INCLUDES}" MATCHES "NOTFOUND")
+  message(STATUS "semloc: ROS bag support on")
+  target_compile_definitions(semloc_bag PUBLIC SEMLOC_HAVE_ROSBAG=1)
+  target_link_libraries(semloc_bag PUBLIC ${SEMLOC_ROSBAG_LIBS})
+  target_include_directories(semloc_bag SYSTEM PUBLIC ${SEMLOC_ROSBAG_INCLUDES})
+  # ROS 1's generated message headers use std::allocator<void>::rebind, gone in C++20: the one
+  # source that includes them is compiled as C++17 (its header is plain C++17 too).
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/bag/bag_reader.cpp
+                              PROPERTIES COMPILE_OPTIONS -std=c++17)
+else()
+  message(STATUS "semloc: ROS bag support off (librosbag-storage-dev, libsensor-msgs-dev, "
+                 "libgeometry-msgs-dev not found)")
+  target_compile_definitions(semloc_bag PUBLIC SEMLOC_HAVE_ROSBAG=0)
+endif()
 
 # Real ISS images for the synthetic benchmark's wall textures (procedural when absent).
 target_compile_definitions(semloc_synth PRIVATE

@@ -13,9 +13,11 @@ namespace {
 
 std::string bareName(const std::string& name) { return fs::path(name).filename().string(); }
 
+}  // namespace
+
 // The pose at time t of a time-sorted trajectory: exact, else interpolated between the two
 // neighbours; nullopt outside the trajectory.
-std::optional<Rigid3> interpolate(const Trajectory& traj, int64_t t) {
+std::optional<Rigid3> interpolatePose(const Trajectory& traj, int64_t t) {
   auto it = std::lower_bound(traj.begin(), traj.end(), t,
                              [](const StampedPose& p, int64_t v) { return p.timestamp_ns < v; });
   if (it != traj.end() && it->timestamp_ns == t) return it->T_world_cam;
@@ -28,8 +30,6 @@ std::optional<Rigid3> interpolate(const Trajectory& traj, int64_t t) {
   const Eigen::Vector3d p = (1 - s) * a.T_world_cam.translation() + s * b.T_world_cam.translation();
   return makeRigid(qa.slerp(s, qb).normalized(), p);
 }
-
-}  // namespace
 
 PoseLookup::PoseLookup(const fs::path& poses, PoseLookupOptions options)
     : source_(poses.string()), options_(options), trajectory_(looksLikeTrajectory(poses)) {
@@ -82,7 +82,7 @@ std::optional<Rigid3> PoseLookup::find(const std::string& name) const {
 }
 
 std::optional<Rigid3> PoseLookup::at(int64_t t) const {
-  if (options_.interpolate) return interpolate(sorted_, t);
+  if (options_.interpolate) return interpolatePose(sorted_, t);
   if (auto it = by_time_.find(t); it != by_time_.end()) return it->second;
   return std::nullopt;
 }

@@ -20,6 +20,10 @@ struct PoseLookupOptions {
   bool interpolate = false;
 };
 
+// The pose at time t of a time-sorted trajectory: exact, else interpolated between the two
+// neighbours (slerp, linear position); nullopt outside the trajectory.
+std::optional<Rigid3> interpolatePose(const Trajectory& sorted, int64_t t);
+
 // Ground-truth poses by image name or timestamp, from a pose file: a TUM trajectory
 // ("timestamp tx ty tz qx qy qz qw") or named poses ("name tx ty tz qx qy qz qw").
 class PoseLookup {
