@@ -38,3 +38,8 @@ semloc_layer_check(geometry semloc/evaluation/two_view_metrics.h HIDDEN)
 semloc_layer_check(io semloc/map/sparse_map.h HIDDEN)
 semloc_layer_check(util semloc/geometry/pose.h HIDDEN)
 semloc_layer_check(features semloc/semantic/classes.h HIDDEN)
+# The detector stage (issue 16) sees the semantic types it produces, not the map or the
+# relocalizer; the semantic layer does not see the detector.
+semloc_layer_check(detection semloc/semantic/detections.h VISIBLE)
+semloc_layer_check(detection semloc/map/sparse_map.h HIDDEN)
+semloc_layer_check(semantic semloc/detection/detector.h HIDDEN)

@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -51,6 +52,29 @@ CLI::Option* addPathOption(CLI::App* cmd, const std::string& name,
                            std::optional<std::filesystem::path>& path, const std::string& help) {
   return cmd->add_option_function<std::string>(
       name, [&path](const std::string& s) { path = s; }, help);
+}
+
+void addDetectorOptions(CLI::App* cmd, DetectorOptions& d, CLI::Option* detections) {
+  auto* model = cmd->add_option("--detector", d.model,
+                                "ONNX detector run on the images instead of a detections file "
+                                "(semloc detect; its card beside it)");
+  if (detections) model->excludes(detections);
+  addPathOption(cmd, "--detector-card", d.card, "--detector: model card JSON")->needs(model);
+  cmd->add_option("--detector-score", d.score, "--detector: minimum score")
+      ->capture_default_str()
+      ->needs(model);
+  cmd->add_option("--detector-threads", d.threads, "--detector: images in parallel")
+      ->capture_default_str()
+      ->needs(model);
+}
+
+DetectRun runInlineDetector(const DetectorOptions& d, const std::vector<DetectImage>& images) {
+  DetectRun run = detectImages(d, images, terminalProgress("detect"));
+  size_t boxes = 0;
+  for (const auto& [key, dets] : run.detections.images) boxes += dets.size();
+  std::cout << "detect: " << images.size() << " images, " << boxes << " boxes, median "
+            << run.medianMs() << " ms per image, " << run.wall_seconds << " s\n";
+  return run;
 }
 
 CLI::Option* addSeedOption(CLI::App* cmd, std::initializer_list<uint64_t*> seeds,

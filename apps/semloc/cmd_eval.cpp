@@ -1,11 +1,13 @@
 // `semloc eval`: trajectory accuracy of one estimate (--estimate/--groundtruth), the tables over
 // a folder of localization runs (--runs/--dataset), or the relative-pose experiment
-// (--relpose --map --dataset).
+// (--relpose --map --dataset), or detections against ground-truth boxes
+// (--detections --groundtruth-detections).
 #include <cmath>
 #include <iostream>
 #include <memory>
 
 #include "commands.h"
+#include "semloc/evaluation/detection_metrics.h"
 #include "semloc/evaluation/trajectory_metrics.h"
 #include "semloc/map/map_file.h"
 #include "semloc/map/sparse_map.h"
@@ -29,6 +31,9 @@ struct EvalArgs {
   bool relpose = false;
   std::string map;
   RelposeExperimentOptions relpose_options;
+  // form 4
+  std::string detections, groundtruth_detections;
+  DetectionEvalOptions detection_options;
   // shared
   std::string dataset, out;
   TrajectoryEvalOptions trajectory;
@@ -71,15 +76,31 @@ void runRelposeExperimentCmd(const EvalArgs& a) {
   }
 }
 
+void runDetectionEval(const EvalArgs& a) {
+  const DetectionEvaluation ev = evaluateDetections(
+      loadDetections(a.detections), loadDetections(a.groundtruth_detections), a.detection_options);
+  std::cout << ev.toText();
+  if (!a.out.empty()) {
+    const std::filesystem::path out = std::filesystem::path(a.out) / "detection_eval.json";
+    writeFileAtomic(out, ev.toJson().dump(2) + "\n");
+    std::cout << "wrote " << out.string() << "\n";
+  }
+}
+
 void runEval(const EvalArgs& a) {
   const bool one = !a.estimate.empty() || !a.groundtruth.empty();
   const bool runs = !a.runs.empty();
-  const int forms = int(one) + int(runs) + int(a.relpose);
+  const bool det = !a.detections.empty() || !a.groundtruth_detections.empty();
+  const int forms = int(one) + int(runs) + int(a.relpose) + int(det);
   if (forms != 1)
     throw OptionError(
-        "eval: give exactly one of --estimate/--groundtruth, --runs (with --dataset) or "
-        "--relpose (with --map and --dataset)");
-  if (one) {
+        "eval: give exactly one of --estimate/--groundtruth, --runs (with --dataset), "
+        "--relpose (with --map and --dataset) or --detections/--groundtruth-detections");
+  if (det) {
+    if (a.detections.empty() || a.groundtruth_detections.empty())
+      throw OptionError("eval: --detections and --groundtruth-detections go together");
+    runDetectionEval(a);
+  } else if (one) {
     if (a.estimate.empty() || a.groundtruth.empty())
       throw OptionError("eval: --estimate and --groundtruth go together");
     if (!a.dataset.empty() || !a.map.empty())
@@ -127,6 +148,14 @@ void registerEval(CLI::App& app) {
                 "--relpose: pre/post on static classes only (the paper's), or on every detected "
                 "class")
       ->capture_default_str();
+  cmd->add_option("--detections", args->detections,
+                  "Estimated detections JSON (AP@IoU per class, mAP, precision/recall)");
+  cmd->add_option("--groundtruth-detections", args->groundtruth_detections,
+                  "Ground-truth detections JSON (classes matched by name)");
+  DetectionEvalOptions& d = args->detection_options;
+  cmd->add_option("--iou", d.iou, "--detections: IoU of a correct box")->capture_default_str();
+  cmd->add_option("--score", d.score, "--detections: operating score of precision/recall")
+      ->capture_default_str();
   TrajectoryEvalOptions& t = args->trajectory;
   cmd->add_option_function<std::string>(
          "--align", [&t](const std::string& s) { t.align = alignmentFromName(s); },
@@ -145,7 +174,8 @@ void registerEval(CLI::App& app) {
   cmd->add_option("--success-deg", t.success_rotation_deg, "Success bound on rotation (deg)")
       ->capture_default_str();
   cmd->add_option("--out", args->out,
-                  "Output folder (eval.json + frames.csv; localization.*; relpose.*)");
+                  "Output folder (eval.json + frames.csv; localization.*; relpose.*; "
+                  "detection_eval.json)");
   cmd->callback([args] { runEval(*args); });
 }
 

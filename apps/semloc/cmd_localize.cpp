@@ -19,6 +19,7 @@ struct LocalizeArgs {
   std::string map, sequence, detections, out;
   int threads = 1;
   LocalizerOptions o;
+  DetectorOptions detector;  // --detector
 };
 
 void runLocalize(const LocalizeArgs& a) {
@@ -28,7 +29,15 @@ void runLocalize(const LocalizeArgs& a) {
   ro.detections_file = a.detections.empty() ? "detections.json" : "";
   const SequenceData seq = readSequence(a.sequence, ro);
   std::optional<DetectionSet> dets;
-  if (!a.detections.empty())
+  std::optional<DetectRun> detected;
+  if (!a.detector.model.empty()) {
+    // The sequence's undistorted images, in the map's classes (by name).
+    std::vector<DetectImage> gray;
+    for (const DetectImage& im : listDetectImages(a.sequence))
+      if (im.key.rfind("gray/", 0) == 0) gray.push_back(im);
+    detected = runInlineDetector(a.detector, gray);
+    dets = toClassSet(detected->detections, map.classes);
+  } else if (!a.detections.empty())
     dets = loadDetections(a.detections, &map.classes);
   else if (seq.detections)
     dets = seq.detections;
@@ -42,6 +51,10 @@ void runLocalize(const LocalizeArgs& a) {
   settings["map"] = a.map;
   settings["sequence"] = a.sequence;
   settings["detections"] = a.detections.empty() ? "(sequence's)" : a.detections;
+  if (detected)
+    settings["detections"] = {{"detector", detected->detections.meta},
+                              {"ms_per_image_median", detected->medianMs()},
+                              {"seconds", detected->wall_seconds}};
   settings["threads"] = a.threads;
   writeLocalization(a.out, s, settings);
   const LocalizationSummary sum = summarize(s);
@@ -61,8 +74,10 @@ void registerLocalize(CLI::App& app) {
   cmd->add_option("--sequence", a->sequence,
                   "Sequence folder (gray.txt, gray/, groundtruth.txt optional)")
       ->required();
-  cmd->add_option("--detections", a->detections,
-                  "Detections JSON (default SEQUENCE/detections.json when present)");
+  auto* detections =
+      cmd->add_option("--detections", a->detections,
+                      "Detections JSON (default SEQUENCE/detections.json when present)");
+  addDetectorOptions(cmd, a->detector, detections);
   LocalizerOptions& o = a->o;
   cmd->add_option_function<std::string>(
          "--mode", [&o](const std::string& m) { o.mode = localizationModeFromName(m); },

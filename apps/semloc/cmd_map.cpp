@@ -25,6 +25,7 @@ struct BuildArgs {
   SequenceSource src;
   std::string out, vocabulary, log;
   MapBuildOptions o;
+  DetectorOptions detector;  // --detector
 
   BuildArgs() { o.extractor = ExtractorOptions::surfDynamic(); }
 };
@@ -46,7 +47,15 @@ std::pair<double, double> parseNoise(const std::string& s) {
 void runBuild(const BuildArgs& a) {
   const MapBuildOptions& o = a.o;
   const SequenceSource& src = a.src;
-  const MapSequence seq = loadMapSequence(src);
+  MapSequence seq = loadMapSequence(src);
+  std::optional<DetectRun> detected;
+  if (!a.detector.model.empty()) {  // the detector's boxes (and classes) replace any file's
+    std::vector<DetectImage> images;
+    for (const SequenceImage& im : seq.images) images.push_back({im.name, im.path});
+    detected = runInlineDetector(a.detector, images);
+    seq.detections = detected->detections;
+    seq.detections_source = "detector " + a.detector.model.string();
+  }
   std::optional<VocabularyTree> vocab;
   if (!a.vocabulary.empty()) vocab = loadVocabulary(a.vocabulary);
   const MapBuildResult r = buildMap(seq, o, vocab ? &*vocab : nullptr, stageProgress("map build"));
@@ -59,6 +68,11 @@ void runBuild(const BuildArgs& a) {
   std::cout << log.str();
   const std::string log_path = a.log.empty() ? a.out + ".log.json" : a.log;
   nlohmann::json j = {{"options", o.toJson()}, {"stats", r.stats.toJson()}, {"map", a.out}};
+  if (detected)
+    j["detection"] = {{"detector", detected->detections.meta},
+                      {"images", detected->ms.size()},
+                      {"ms_per_image_median", detected->medianMs()},
+                      {"seconds", detected->wall_seconds}};
   writeFileAtomic(log_path, j.dump(2) + "\n");
   std::cout << "wrote " << a.out << " (" << std::filesystem::file_size(a.out) << " bytes), "
             << log_path << "\n";
@@ -94,8 +108,9 @@ std::function<void()> addBuildInputs(CLI::App* build, BuildArgs& args) {
       ->add_option("--threshold", o.extractor.threshold,
                    "Detector threshold (< 0 = extractor default)")
       ->capture_default_str();
-  addPathOption(build, "--detections", b->src.detections,
-                "Detections JSON (default SEQUENCE_DIR/detections.json)");
+  auto* detections = addPathOption(build, "--detections", b->src.detections,
+                                   "Detections JSON (default SEQUENCE_DIR/detections.json)");
+  addDetectorOptions(build, b->detector, detections);
   addPathOption(build, "--images", b->src.images,
                 "Image folder or list (instead of SEQUENCE_DIR/gray.txt)");
   addPathOption(build, "--poses", b->src.poses, "Pose file (default SEQUENCE_DIR/groundtruth.txt)");
@@ -200,7 +215,7 @@ void registerMapPrune(CLI::App* map_cmd) {
   prune->add_option("-o,--out", p->out, "Map file to write")->required();
   prune->callback([p] {
     const SparseMap m = loadMap(p->in);
-    const uint64_t mask = p->keep == "static" ? m.classes.staticMask() : m.classes.movableMask();
+    const LabelSet mask = p->keep == "static" ? m.classes.staticMask() : m.classes.movableMask();
     const SparseMap out = pruneMap(m, mask, p->keep);
     saveMap(p->out, out);
     std::cout << "kept " << out.landmarks.size() << " of " << m.landmarks.size()

@@ -1,6 +1,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <set>
 
 #include "commands.h"
 #include "semloc/pipeline/relpose_job.h"
@@ -14,6 +15,7 @@ struct RelposeArgs {
   std::string pairs_file;
   std::vector<std::string> pair;
   RelposeJob job;
+  DetectorOptions detector;  // --detector
 
   RelposeArgs() { job.out_dir = "out/relpose"; }
 };
@@ -24,6 +26,17 @@ void runRelpose(RelposeArgs& a) {
     job.pairs = {{a.pair.at(0), a.pair.at(1)}};
   } else {
     job.pairs = readPairs(a.pairs_file);
+  }
+  if (!a.detector.model.empty()) {
+    // Detect on the pairs' images; the boxes go to OUT/detections.json, which the job reads.
+    std::vector<DetectImage> images;
+    std::set<std::string> seen;
+    for (const auto& [x, y] : job.pairs)
+      for (const std::string& name : {x, y})
+        if (seen.insert(name).second) images.push_back({name, job.images_dir / name});
+    const DetectRun run = runInlineDetector(a.detector, images);
+    job.detections = job.out_dir / "detections.json";
+    saveDetections(*job.detections, run.detections);
   }
   const RelposeSummary s = runRelposeJob(job, terminalProgress("relpose"));
   std::cout << s.toText();
@@ -46,8 +59,10 @@ void registerRelpose(CLI::App& app) {
   RelposeJob& job = args->job;
   TwoViewOptions& o = job.options;
   cmd->add_option("--images", job.images_dir, "Folder the image names are relative to")->required();
-  addPathOption(cmd, "--detections", job.detections,
-                "Detections JSON, or a folder of YOLO label files <stem>.txt (needed by pre/post)");
+  auto* detections = addPathOption(
+      cmd, "--detections", job.detections,
+      "Detections JSON, or a folder of YOLO label files <stem>.txt (needed by pre/post)");
+  addDetectorOptions(cmd, args->detector, detections);
   addPathOption(
       cmd, "--poses", job.poses,
       "Ground-truth poses: TUM trajectory (with gray.txt) or 'name tx ty tz qx qy qz qw'");

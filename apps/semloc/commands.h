@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "semloc/detection/detect_images.h"
+
 namespace semloc::cli {
 
 // Each subcommand file registers its subcommand; the callback it installs does the work and
@@ -26,6 +28,7 @@ void registerSynth(CLI::App& app);
 void registerFeatures(CLI::App& app);
 void registerLocalize(CLI::App& app);
 void registerDemo(CLI::App& app);
+void registerDetect(CLI::App& app);
 
 // Splits a comma-separated list, dropping empty items.
 std::vector<std::string> splitList(const std::string& s);
@@ -47,6 +50,15 @@ CLI::Option* addPathOption(CLI::App* cmd, const std::string& name,
 // Binds --seed to every seed field given (one value for all of them; default: the first's).
 CLI::Option* addSeedOption(CLI::App* cmd, std::initializer_list<uint64_t*> seeds,
                            const std::string& help);
+
+// Inline detection (--detector M.onnx instead of a detections file): --detector,
+// --detector-card, --detector-score, --detector-threads bound to `detector` (model empty unless
+// --detector is given; the other options excludes `detections`, when given).
+void addDetectorOptions(CLI::App* cmd, DetectorOptions& detector, CLI::Option* detections);
+// Runs the detector over `images`, prints one line "detect: N images, median X ms per image" and
+// returns the run (the boxes in the detector's classes).
+DetectRun runInlineDetector(const DetectorOptions& detector,
+                            const std::vector<DetectImage>& images);
 
 // A progress reporter that draws "label done/total" on a terminal (stderr) and is silent
 // when stderr is not a terminal.

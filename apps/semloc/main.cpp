@@ -2,6 +2,7 @@
 #include <spdlog/spdlog.h>
 
 #include <iostream>
+#include <opencv2/core/utils/logger.hpp>
 
 #include "commands.h"
 #include "semloc/util/error.h"
@@ -9,6 +10,8 @@
 int main(int argc, char** argv) {
   CLI::App app{"semloc: semantic masking for robust visual localization in changing scenes"};
   app.require_subcommand(1);
+  // OpenCV's own error log lines (e.g. the ONNX importer's) would precede semloc's one message.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   app.set_help_all_flag("--help-all", "Show help for all subcommands");
   semloc::cli::registerVersion(app);
   semloc::cli::registerRelpose(app);
@@ -18,6 +21,7 @@ int main(int argc, char** argv) {
   semloc::cli::registerFeatures(app);
   semloc::cli::registerLocalize(app);
   semloc::cli::registerDemo(app);
+  semloc::cli::registerDetect(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

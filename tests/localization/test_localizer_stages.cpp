@@ -21,7 +21,7 @@ constexpr int kVent = 1, kLight = 2, kBag = 6;
 const ClassMasks kClasses{ClassSet::defaultIss().staticMask(),
                           ClassSet::defaultIss().movableMask()};
 
-LabelSet bit(int c) { return LabelSet{1} << c; }
+LabelSet bit(int c) { return LabelSet::of(c); }
 
 TEST(ModeStrategy, EachModeDecidedOnce) {
   const ModeStrategy b = modeStrategy(LocalizationMode::kBaseline);
@@ -196,7 +196,7 @@ TEST(MapMatching, PerClassRatioTestKeepsWhatThePooledOneRejects) {
   q.labels = {bit(kVent)};
   LocalizerOptions o;
   const MapMatchContext ctx{map, q, o, 0};
-  const uint64_t statik = ClassSet::defaultIss().staticMask();
+  const LabelSet statik = ClassSet::defaultIss().staticMask();
   const LandmarkIndex pooled(map, 0, statik, o.matcher);
   EXPECT_TRUE(
       matchToMap(ctx, makeQueryMatchSet(q, {0}, true, o.matcher), pooled, {0, 0}).corrs.empty());

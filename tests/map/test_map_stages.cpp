@@ -11,7 +11,7 @@
 namespace semloc {
 namespace {
 
-constexpr LabelSet bit(int c) { return LabelSet{1} << c; }
+LabelSet bit(int c) { return LabelSet::of(c); }
 
 // Frames with the given label sets, one keypoint per label set.
 std::vector<MapFrame> labelledFrames(const std::vector<std::vector<LabelSet>>& labels) {

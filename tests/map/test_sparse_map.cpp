@@ -3,6 +3,7 @@
 #include "semloc/map/map_file.h"
 #include "semloc/map/map_ops.h"
 #include "semloc/map/sparse_map.h"
+#include "semloc/semantic/classes.h"
 #include "semloc/util/error.h"
 
 namespace semloc {
@@ -93,6 +94,35 @@ TEST(SparseMap, ValidateNamesTheProblem) {
   m = tinyMap(true);
   m.frames[0].keypoints[0].pt.x = 5000;
   expectBad(m, "outside the image");
+}
+
+// Class ids beyond 63 (COCO's 80): the label words go into the file as version 2 and come back;
+// a map of ids < 64 keeps version 1's layout.
+TEST(SparseMap, WideLabelsRoundTripAsVersionTwo) {
+  SparseMap m = tinyMap(true);
+  const auto version = [](const std::string& bytes) {
+    // The envelope's field 2 (version, varint) follows the magic (field 1).
+    const size_t at = 2 + static_cast<unsigned char>(bytes[1]);
+    EXPECT_EQ(bytes[at], 0x10);
+    return static_cast<int>(bytes[at + 1]);
+  };
+  EXPECT_EQ(version(serializeMap(m)), 1);
+  std::vector<SemanticClass> classes = m.classes.classes();
+  classes.push_back({"toothbrush", 79, false});
+  classes.push_back({"far", 200, true});
+  m.classes = ClassSet(classes);
+  m.frames[0].labels[2] = LabelSet::of(79) | LabelSet::of(6);
+  m.frames[1].labels[0] = LabelSet::of(200);
+  const std::string bytes = serializeMap(m);
+  EXPECT_EQ(version(bytes), 2);
+  const SparseMap back = parseMap(bytes, "wide");
+  EXPECT_EQ(back.frames[0].labels[2], LabelSet::of(79) | LabelSet::of(6));
+  EXPECT_EQ(back.frames[1].labels[0], LabelSet::of(200));
+  EXPECT_EQ(back.frames[0].labels[1], LabelSet::of(1));
+  EXPECT_TRUE(serializeMap(back) == bytes);
+  // A label of an id the class set lacks is refused as before.
+  m.frames[1].labels[1] = LabelSet::of(150);
+  EXPECT_THROW(m.validate("m"), InputError);
 }
 
 TEST(SparseMap, PruneKeepsStaticKeypointsAndRemapsIndices) {

@@ -55,8 +55,8 @@ TEST(SemanticFilter, PreNeverMatchesAcrossClasses) {
   std::vector<cv::Point2f> pts(n, {10, 10});
   std::vector<LabelSet> l0(n), l1(n);
   for (int i = 0; i < n; ++i) {
-    l0[i] = LabelSet{1} << (i % 4);
-    l1[i] = i % 2 ? l0[i] : LabelSet{1} << ((i % 4 + 1) % 4);
+    l0[i] = LabelSet::of(i % 4);
+    l1[i] = i % 2 ? l0[i] : LabelSet::of((i % 4 + 1) % 4);
   }
   const Features f0 = makeFeatures(pts, d0), f1 = makeFeatures(pts, d0.clone());
   const auto m = matchWithinClasses(f0, l0, f1, l1, 0b1111, MatcherOptions{});

@@ -6,11 +6,11 @@ namespace semloc {
 
 namespace {
 
-bool passes(const SparseMap& map, int landmark, const std::optional<uint64_t>& class_filter) {
+bool passes(const SparseMap& map, int landmark, const std::optional<LabelSet>& class_filter) {
   if (landmark < 0) return false;
   if (!class_filter) return true;
   const int c = map.landmarks[landmark].class_id;
-  return c >= 0 && ((*class_filter >> c) & 1u);
+  return c >= 0 && class_filter->has(c);
 }
 
 int descriptorNorm(const SparseMap& map) {
@@ -20,7 +20,7 @@ int descriptorNorm(const SparseMap& map) {
 }  // namespace
 
 LandmarkIndex::LandmarkIndex(const SparseMap& map, int frame,
-                             const std::optional<uint64_t>& class_filter,
+                             const std::optional<LabelSet>& class_filter,
                              const MatcherOptions& options) {
   const MapFrame& f = map.frames[frame];
   for (int k = 0; k < static_cast<int>(f.size()); ++k)
@@ -41,7 +41,7 @@ std::vector<cv::DMatch> LandmarkIndex::match(const cv::Mat& query,
 }
 
 std::vector<LandmarkIndex> buildLandmarkIndexes(const SparseMap& map,
-                                                const std::optional<uint64_t>& class_filter,
+                                                const std::optional<LabelSet>& class_filter,
                                                 const MatcherOptions& options) {
   std::vector<LandmarkIndex> out;
   out.reserve(map.frames.size());
@@ -50,18 +50,17 @@ std::vector<LandmarkIndex> buildLandmarkIndexes(const SparseMap& map,
   return out;
 }
 
-std::vector<ClassLandmarkIndexes> buildClassLandmarkIndexes(const SparseMap& map, uint64_t classes,
+std::vector<ClassLandmarkIndexes> buildClassLandmarkIndexes(const SparseMap& map,
+                                                            const LabelSet& classes,
                                                             const MatcherOptions& options) {
   std::vector<ClassLandmarkIndexes> out(map.frames.size());
   for (int f = 0; f < static_cast<int>(map.frames.size()); ++f) {
-    uint64_t present = 0;
+    LabelSet present;
     for (const int l : map.frames[f].landmark)
-      if (l >= 0 && map.landmarks[l].class_id >= 0)
-        present |= uint64_t{1} << map.landmarks[l].class_id;
-    for (int c = 0; c < 64; ++c) {
-      if (!((present & classes) >> c & 1u)) continue;
+      if (l >= 0 && map.landmarks[l].class_id >= 0) present.set(map.landmarks[l].class_id);
+    for (const int c : (present & classes).ids()) {
       out[f].class_ids.push_back(c);
-      out[f].indexes.emplace_back(map, f, uint64_t{1} << c, options);
+      out[f].indexes.emplace_back(map, f, LabelSet::of(c), options);
     }
   }
   return out;

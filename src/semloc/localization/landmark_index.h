@@ -18,7 +18,7 @@ class LandmarkIndex {
   LandmarkIndex() = default;
   // class_filter: keep landmarks whose class bit is set (unlabelled landmarks never pass);
   // nullopt keeps every landmark.
-  LandmarkIndex(const SparseMap& map, int frame, const std::optional<uint64_t>& class_filter,
+  LandmarkIndex(const SparseMap& map, int frame, const std::optional<LabelSet>& class_filter,
                 const MatcherOptions& options);
 
   // Ratio-test matches of the query rows: queryIdx = query row, trainIdx = map keypoint index
@@ -39,12 +39,13 @@ struct ClassLandmarkIndexes {
 };
 
 // Per map frame, one index per class of `classes` (a class bit mask) present in the frame.
-std::vector<ClassLandmarkIndexes> buildClassLandmarkIndexes(const SparseMap& map, uint64_t classes,
+std::vector<ClassLandmarkIndexes> buildClassLandmarkIndexes(const SparseMap& map,
+                                                            const LabelSet& classes,
                                                             const MatcherOptions& options);
 
 // One LandmarkIndex per map frame.
 std::vector<LandmarkIndex> buildLandmarkIndexes(const SparseMap& map,
-                                                const std::optional<uint64_t>& class_filter,
+                                                const std::optional<LabelSet>& class_filter,
                                                 const MatcherOptions& options);
 
 }  // namespace semloc

@@ -68,13 +68,12 @@ QueryRows queryRows(const QueryFeatures& query, const std::vector<int>& rows,
 
 QueryMatchSet makeQueryMatchSet(const QueryFeatures& query, const std::vector<int>& rows,
                                 bool class_rule, const MatcherOptions& options,
-                                uint64_t per_class_classes) {
+                                const LabelSet& per_class_classes) {
   QueryMatchSet set;
   set.class_rule = class_rule;
-  const bool per_class = class_rule && per_class_classes != 0;
+  const bool per_class = class_rule && per_class_classes.any();
   if (!per_class) set.all = queryRows(query, rows, options);
-  for (int c = 0; c < 64 && per_class; ++c) {
-    if (!((per_class_classes >> c) & 1u)) continue;
+  for (const int c : per_class ? per_class_classes.ids() : std::vector<int>{}) {
     std::vector<int> of_class;
     for (const int q : rows)
       if (hasLabel(query.labels[q], c)) of_class.push_back(q);

@@ -55,7 +55,7 @@ struct QueryMatchSet {
 // then is the set's only matcher (`all` is left empty); 0 = pooled matching (matchToMap).
 QueryMatchSet makeQueryMatchSet(const QueryFeatures& query, const std::vector<int>& rows,
                                 bool class_rule, const MatcherOptions& options,
-                                uint64_t per_class_classes = 0);
+                                const LabelSet& per_class_classes = {});
 
 // Stage 2: the vocabulary tree's best frames for the query descriptors, keeping only those near
 // the best-scored one (LocalizerOptions::neighbourhood_m / _deg), in retrieval order.

@@ -22,7 +22,7 @@ void splitMatchSets(ModeStrategy::Primary rule, const ClassMasks& classes, Query
   q.primary.clear();
   q.additions.clear();
   for (int i = 0; i < static_cast<int>(q.labels.size()); ++i) {
-    const LabelSet l = q.labels[i];
+    const LabelSet& l = q.labels[i];
     switch (rule) {
       case ModeStrategy::Primary::kAll:
         q.primary.push_back(i);
@@ -33,7 +33,7 @@ void splitMatchSets(ModeStrategy::Primary rule, const ClassMasks& classes, Query
       case ModeStrategy::Primary::kStaticLabelled:
         if (l & classes.statik)
           q.primary.push_back(i);
-        else if (l == 0)
+        else if (l.empty())
           q.additions.push_back(i);
         break;
     }

@@ -24,7 +24,7 @@ struct QueryFeatures {
 
 // The class bits of the static and movable classes, from the map's class set.
 struct ClassMasks {
-  uint64_t statik = 0, movable = 0;
+  LabelSet statik, movable;
 };
 
 // The mask where the mode detects query features (empty = whole image), from the query's

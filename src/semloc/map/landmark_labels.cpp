@@ -10,10 +10,9 @@ ClassVote voteLandmarkClass(const std::vector<Observation>& observations,
                             const std::vector<MapFrame>& frames) {
   std::map<int, int> votes;
   for (const auto& o : observations) {
-    const LabelSet s = frames[o.frame].labels[o.keypoint];
-    if (s == 0) ++votes[-1];
-    for (int c = 0; c <= kMaxClassId; ++c)
-      if (hasLabel(s, c)) ++votes[c];
+    const LabelSet& s = frames[o.frame].labels[o.keypoint];
+    if (s.empty()) ++votes[-1];
+    s.forEach([&](int c) { ++votes[c]; });
   }
   int best = -1, best_n = -1;
   for (const auto& [c, n] : votes)  // ascending class id: a labelled class wins ties over none

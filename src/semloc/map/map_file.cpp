@@ -26,10 +26,11 @@ uint64_t fnv1a64(const std::string& s) {
   throw InputError(source + ": " + what);
 }
 
-std::string wrap(const std::string& magic, const std::string& kind, std::string payload) {
+std::string wrap(const std::string& magic, const std::string& kind, std::string payload,
+                 uint32_t version) {
   proto::MapFile f;
   f.set_magic(magic);
-  f.set_version(kMapFormatVersion);
+  f.set_version(version);
   f.set_kind(kind);
   f.set_checksum(fnv1a64(payload));
   f.set_payload(std::move(payload));
@@ -39,16 +40,18 @@ std::string wrap(const std::string& magic, const std::string& kind, std::string 
 }
 
 std::string unwrap(const std::string& bytes, const std::string& magic, const std::string& kind,
-                   const std::string& source) {
+                   const std::string& source, uint32_t max_version) {
   proto::MapFile f;
   if (bytes.empty()) fail(source, "empty file");
   if (!f.ParseFromString(bytes))
     fail(source, "not a semloc " + kind + " file (cannot parse; truncated?)");
   if (f.magic() != magic)
     fail(source, "not a semloc " + kind + " file (magic '" + f.magic().substr(0, 32) + "')");
-  if (f.version() != kMapFormatVersion)
+  if (f.version() < kMapFormatVersionNarrowLabels || f.version() > max_version)
     fail(source, "unsupported format version " + std::to_string(f.version()) +
-                     " (this semloc reads version " + std::to_string(kMapFormatVersion) + ")");
+                     " (this semloc reads versions " +
+                     std::to_string(kMapFormatVersionNarrowLabels) + ".." +
+                     std::to_string(max_version) + ")");
   if (f.kind() != kind)
     fail(source, "holds a '" + f.kind().substr(0, 32) + "', expected a " + kind);
   if (fnv1a64(f.payload()) != f.checksum()) fail(source, "checksum mismatch (file corrupt)");
@@ -70,11 +73,14 @@ std::string serializeMap(const SparseMap& map) {
   toProto(map, &p);
   std::string payload;
   if (!p.SerializeToString(&payload)) throw InputError("cannot serialize the map");
-  return wrap(kMapMagic, "map", std::move(payload));
+  bool wide = false;
+  for (const auto& f : p.frames()) wide = wide || f.label_words_per_keypoint() > 0;
+  return wrap(kMapMagic, "map", std::move(payload),
+              wide ? kMapFormatVersion : kMapFormatVersionNarrowLabels);
 }
 
 SparseMap parseMap(const std::string& bytes, const std::string& source) {
-  const std::string payload = unwrap(bytes, kMapMagic, "map", source);
+  const std::string payload = unwrap(bytes, kMapMagic, "map", source, kMapFormatVersion);
   proto::MapData p;
   if (!p.ParseFromString(payload)) fail(source, "map payload cannot be parsed");
   return fromProto(p, source);
@@ -95,12 +101,14 @@ void saveVocabulary(const std::filesystem::path& path, const VocabularyTree& voc
   toProto(vocabulary, &p);
   std::string payload;
   if (!p.SerializeToString(&payload)) throw InputError("cannot serialize the vocabulary");
-  writeFileAtomic(path, wrap(kVocabMagic, "vocabulary", std::move(payload)));
+  writeFileAtomic(
+      path, wrap(kVocabMagic, "vocabulary", std::move(payload), kMapFormatVersionNarrowLabels));
 }
 
 VocabularyTree loadVocabulary(const std::filesystem::path& path) {
   const std::string source = path.string();
-  const std::string payload = unwrap(readFile(path), kVocabMagic, "vocabulary", source);
+  const std::string payload =
+      unwrap(readFile(path), kVocabMagic, "vocabulary", source, kMapFormatVersionNarrowLabels);
   proto::VocabularyData p;
   if (!p.ParseFromString(payload)) fail(source, "vocabulary payload cannot be parsed");
   VocabularyTree t = fromProto(p, source);
@@ -117,6 +125,8 @@ MapSectionBytes mapSectionBytes(const SparseMap& map) {
     s.descriptors += f.descriptors().size();
     proto::Frame tmp;
     *tmp.mutable_labels() = f.labels();
+    *tmp.mutable_label_words() = f.label_words();
+    tmp.set_label_words_per_keypoint(f.label_words_per_keypoint());
     s.labels += tmp.ByteSizeLong();
     tmp.Clear();
     *tmp.mutable_landmark() = f.landmark();

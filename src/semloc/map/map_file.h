@@ -11,8 +11,11 @@
 
 namespace semloc {
 
-// Version of the map file format (map.proto); files of other versions are refused.
-constexpr uint32_t kMapFormatVersion = 1;
+// Version of the map file format (map.proto). Version 2 adds the label words of class ids >= 64;
+// a map whose class ids are all < 64 is written as version 1 (the layout before), so maps of the
+// ISS classes stay byte-identical; both are read, other versions are refused.
+constexpr uint32_t kMapFormatVersion = 2;
+constexpr uint32_t kMapFormatVersionNarrowLabels = 1;
 
 // A map file is a proto::MapFile envelope (magic, version, kind, FNV-1a 64 checksum of the
 // payload) around a serialized proto::MapData; a vocabulary file the same around a

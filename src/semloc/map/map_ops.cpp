@@ -7,7 +7,17 @@
 
 namespace semloc {
 
-SparseMap pruneMap(const SparseMap& map, uint64_t class_mask, const std::string& keep_name) {
+namespace {
+
+// The kept classes in the build log: the 64-bit mask as before for ids < 64, else the ids.
+nlohmann::json classMaskJson(const LabelSet& m) {
+  if (m.words() == 1) return m.low();
+  return m.ids();
+}
+
+}  // namespace
+
+SparseMap pruneMap(const SparseMap& map, const LabelSet& class_mask, const std::string& keep_name) {
   SparseMap out;
   out.camera = map.camera;
   out.extractor = map.extractor;
@@ -26,11 +36,11 @@ SparseMap pruneMap(const SparseMap& map, uint64_t class_mask, const std::string&
     remap.assign(f.size(), -1);
     int next = 0;
     for (size_t i = 0; i < f.size(); ++i)
-      if ((f.labels[i] & class_mask) != 0) remap[i] = next++;
+      if (f.labels[i].intersects(class_mask)) remap[i] = next++;
   }
   for (size_t li = 0; li < map.landmarks.size(); ++li) {
     const auto& l = map.landmarks[li];
-    if (l.class_id < 0 || ((class_mask >> l.class_id) & 1u) == 0) continue;
+    if (l.class_id < 0 || !class_mask.has(l.class_id)) continue;
     Landmark nl = l;
     nl.observations.clear();
     for (const auto& o : l.observations)
@@ -66,7 +76,7 @@ SparseMap pruneMap(const SparseMap& map, uint64_t class_mask, const std::string&
   // Observations of dropped landmarks were unlinked above; links of kept landmarks whose
   // observation was dropped are impossible (an observation is dropped only with its keypoint).
   out.rebuildDatabase();
-  out.build["pruned"] = {{"keep", keep_name}, {"class_mask", class_mask}};
+  out.build["pruned"] = {{"keep", keep_name}, {"class_mask", classMaskJson(class_mask)}};
   out.validate("pruned map");
   return out;
 }

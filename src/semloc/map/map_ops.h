@@ -11,7 +11,7 @@ namespace semloc {
 // The semantic map from a full one: keeps keypoints with a label in `class_mask` and landmarks
 // whose class is in it (observations restricted to kept keypoints; landmarks left with fewer
 // than two observations dropped), remaps indices and rebuilds the retrieval database.
-SparseMap pruneMap(const SparseMap& map, uint64_t class_mask, const std::string& keep_name);
+SparseMap pruneMap(const SparseMap& map, const LabelSet& class_mask, const std::string& keep_name);
 
 // Text summary: frames, landmarks, observations, per-class counts, bytes per section.
 nlohmann::json mapInfo(const SparseMap& map);

@@ -1,5 +1,6 @@
 #include "semloc/map/map_proto.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <utility>
@@ -119,7 +120,16 @@ void toProto(const MapFrame& f, bool binary, proto::Frame* pf) {
     k->add_octave(kp.octave);
   }
   descriptorsToProto(f.descriptors, f.descriptorBytes(), binary, pf);
-  for (LabelSet l : f.labels) pf->add_labels(l);
+  size_t words = 1;
+  for (const LabelSet& l : f.labels) {
+    pf->add_labels(l.low());
+    words = std::max(words, l.words());
+  }
+  if (words > 1) {  // class ids >= 64 (format version 2)
+    pf->set_label_words_per_keypoint(static_cast<uint32_t>(words - 1));
+    for (const LabelSet& l : f.labels)
+      for (size_t w = 1; w < words; ++w) pf->add_label_words(l.word(w));
+  }
   for (int l : f.landmark) pf->add_landmark(l);
 }
 
@@ -200,7 +210,19 @@ MapFrame frameFromProto(const proto::Frame& pf, bool binary, int bytes, const st
       std::memcpy(f.descriptors.data, pf.descriptors().data(), pf.descriptors().size());
     }
   }
+  const size_t extra = pf.label_words_per_keypoint();
+  if (extra > static_cast<size_t>(kMaxClassId / 64) ||
+      static_cast<size_t>(pf.label_words_size()) != extra * static_cast<size_t>(n))
+    throw InputError(where + ": label words do not match the keypoint count");
   f.labels.assign(pf.labels().begin(), pf.labels().end());
+  if (extra > 0) {
+    std::vector<uint64_t> words(extra + 1);
+    for (int i = 0; i < n; ++i) {
+      words[0] = pf.labels(i);
+      for (size_t w = 0; w < extra; ++w) words[w + 1] = pf.label_words(i * extra + w);
+      f.labels[i] = LabelSet::fromWords(words);
+    }
+  }
   f.landmark.assign(pf.landmark().begin(), pf.landmark().end());
   return f;
 }

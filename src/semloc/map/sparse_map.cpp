@@ -88,13 +88,13 @@ class MapChecker {
   }
 
   void keypoints(const MapFrame& f, const std::string& where) const {
-    const uint64_t class_bits = m_.classes.allMask();
+    const LabelSet class_bits = m_.classes.allMask();
     for (size_t i = 0; i < f.keypoints.size(); ++i) {
       const auto& kp = f.keypoints[i];
       if (!std::isfinite(kp.pt.x) || !std::isfinite(kp.pt.y) || kp.pt.x < -1 || kp.pt.y < -1 ||
           kp.pt.x > m_.camera.width + 1 || kp.pt.y > m_.camera.height + 1)
         bad(where + ": keypoint " + std::to_string(i) + " outside the image");
-      if ((f.labels[i] & ~class_bits) != 0)
+      if (f.labels[i].minus(class_bits).any())
         bad(where + ": keypoint " + std::to_string(i) + " has an unknown class");
       const int l = f.landmark[i];
       if (l < -1 || l >= static_cast<int>(m_.landmarks.size()))

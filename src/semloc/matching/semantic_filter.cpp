@@ -16,12 +16,11 @@ std::vector<cv::DMatch> filterClassConsistent(const std::vector<cv::DMatch>& mat
 
 std::vector<cv::DMatch> matchWithinClasses(const Features& f0, const std::vector<LabelSet>& labels0,
                                            const Features& f1, const std::vector<LabelSet>& labels1,
-                                           uint64_t classes, const MatcherOptions& options,
+                                           const LabelSet& classes, const MatcherOptions& options,
                                            const std::vector<int8_t>& signs0,
                                            const std::vector<int8_t>& signs1) {
   std::map<int, cv::DMatch> best;  // query index -> closest match over classes
-  for (int c = 0; c <= kMaxClassId; ++c) {
-    if (!((classes >> c) & 1u)) continue;
+  for (const int c : classes.ids()) {
     std::vector<int> rows0, rows1;
     for (size_t i = 0; i < labels0.size(); ++i)
       if (hasLabel(labels0[i], c)) rows0.push_back(static_cast<int>(i));

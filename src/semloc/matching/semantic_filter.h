@@ -17,7 +17,7 @@ std::vector<cv::DMatch> filterClassConsistent(const std::vector<cv::DMatch>& mat
 
 // The relocalizer's class rule (2D-3D): a query keypoint may match a landmark only when it
 // carries the landmark's class; unlabelled landmarks (class_id -1) never pass.
-inline bool landmarkClassConsistent(LabelSet query_labels, int landmark_class) {
+inline bool landmarkClassConsistent(const LabelSet& query_labels, int landmark_class) {
   return landmark_class >= 0 && hasLabel(query_labels, landmark_class);
 }
 
@@ -28,7 +28,7 @@ inline bool landmarkClassConsistent(LabelSet query_labels, int landmark_class) {
 // signs0/signs1: Laplacian signs (laplacianSigns), used as by the signed matchDescriptors.
 std::vector<cv::DMatch> matchWithinClasses(const Features& f0, const std::vector<LabelSet>& labels0,
                                            const Features& f1, const std::vector<LabelSet>& labels1,
-                                           uint64_t classes, const MatcherOptions& options,
+                                           const LabelSet& classes, const MatcherOptions& options,
                                            const std::vector<int8_t>& signs0 = {},
                                            const std::vector<int8_t>& signs1 = {});
 

@@ -56,7 +56,8 @@ void keepLabelled(Features& f, std::vector<LabelSet>& labels) {
 // keypoints that drifted out of every box); the others use the image's whole-image features
 // when given, else extract them.
 void twoViewFeatures(const TwoViewImage& img, const FeatureExtractor& extractor, bool masked,
-                     uint64_t class_filter, Features& features, std::vector<LabelSet>& labels) {
+                     const LabelSet& class_filter, Features& features,
+                     std::vector<LabelSet>& labels) {
   const cv::Mat mask =
       masked ? maskFromDetections(img.detections, img.gray.size(), class_filter) : cv::Mat();
   features = !masked && img.unmasked ? *img.unmasked : extractor.extract(img.gray, mask);
@@ -67,7 +68,7 @@ void twoViewFeatures(const TwoViewImage& img, const FeatureExtractor& extractor,
 // The mode's matches: plain (baseline), within each class (pre), or class-consistent after
 // matching (post). SURF's Laplacian signs: only same-sign pairs are candidates
 // (MatcherOptions::laplacian_sign).
-std::vector<cv::DMatch> twoViewMatches(const TwoViewResult& r, uint64_t class_filter,
+std::vector<cv::DMatch> twoViewMatches(const TwoViewResult& r, const LabelSet& class_filter,
                                        const TwoViewOptions& options) {
   const auto signs0 = laplacianSigns(r.features0.keypoints, options.extractor.name);
   const auto signs1 = laplacianSigns(r.features1.keypoints, options.extractor.name);
@@ -107,7 +108,7 @@ void twoViewPose(const TwoViewImage& a, const TwoViewImage& b, const TwoViewOpti
 TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const ClassSet& classes,
                          const TwoViewOptions& options) {
   options.Check();
-  const uint64_t class_filter = options.static_only ? classes.staticMask() : classes.allMask();
+  const LabelSet class_filter = options.static_only ? classes.staticMask() : classes.allMask();
   const auto extractor = createExtractor(options.extractor);
   const bool masked = options.mode == TwoViewMode::kPre;
   TwoViewResult r;

@@ -14,7 +14,8 @@ ClassSet::ClassSet(std::vector<SemanticClass> classes) : classes_(std::move(clas
   for (const auto& c : classes_) {
     if (c.name.empty()) throw InputError("class with an empty name");
     if (c.id < 0 || c.id > kMaxClassId)
-      throw InputError("class '" + c.name + "': id " + std::to_string(c.id) + " outside [0, 63]");
+      throw InputError("class '" + c.name + "': id " + std::to_string(c.id) + " outside [0, " +
+                       std::to_string(kMaxClassId) + "]");
     if (!names.insert(c.name).second) throw InputError("duplicate class name '" + c.name + "'");
     if (!ids.insert(c.id).second)
       throw InputError("duplicate class id " + std::to_string(c.id) + " ('" + c.name + "')");
@@ -44,16 +45,16 @@ const SemanticClass* ClassSet::findById(int id) const {
   return nullptr;
 }
 
-uint64_t ClassSet::staticMask() const {
-  uint64_t m = 0;
+LabelSet ClassSet::staticMask() const {
+  LabelSet m;
   for (const auto& c : classes_)
-    if (c.is_static) m |= uint64_t{1} << c.id;
+    if (c.is_static) m.set(c.id);
   return m;
 }
 
-uint64_t ClassSet::allMask() const {
-  uint64_t m = 0;
-  for (const auto& c : classes_) m |= uint64_t{1} << c.id;
+LabelSet ClassSet::allMask() const {
+  LabelSet m;
+  for (const auto& c : classes_) m.set(c.id);
   return m;
 }
 

@@ -7,22 +7,25 @@
 #include <string>
 #include <vector>
 
+#include "semloc/semantic/label_set.h"
+
 namespace semloc {
 
-// A semantic class of the object detector. Ids are small integers (0..63) so that a keypoint's
-// set of labels fits in one 64-bit mask (see LabelSet).
+// A semantic class of the object detector. Ids are small non-negative integers (a LabelSet holds
+// any of them; COCO's 80 and larger sets are fine).
 struct SemanticClass {
   std::string name;
   int id = 0;
   bool is_static = false;  // long-term static (vents, lights, ...) vs movable (bags, laptops)
 };
 
-constexpr int kMaxClassId = 63;
+// The largest class id accepted (a sanity bound: a label set grows with its largest id).
+constexpr int kMaxClassId = 4095;
 
 class ClassSet {
  public:
   ClassSet() = default;
-  // Throws InputError on duplicate names or ids, or ids outside [0, 63].
+  // Throws InputError on duplicate names or ids, or ids outside [0, kMaxClassId].
   explicit ClassSet(std::vector<SemanticClass> classes);
 
   // The default ISS set: static handrail, vent, light, hatch, dock, sign; movable cargo_bag,
@@ -34,10 +37,10 @@ class ClassSet {
   bool empty() const { return classes_.empty(); }
   const SemanticClass* findByName(const std::string& name) const;
   const SemanticClass* findById(int id) const;
-  // Bit mask of the static (or all) class ids.
-  uint64_t staticMask() const;
-  uint64_t allMask() const;
-  uint64_t movableMask() const { return allMask() & ~staticMask(); }
+  // The static (or all, or movable) class ids.
+  LabelSet staticMask() const;
+  LabelSet allMask() const;
+  LabelSet movableMask() const { return allMask().minus(staticMask()); }
 
   nlohmann::json toJson() const;
   // Accepts [{"name":..,"id":..,"static":..}, ...] or {"classes": [...]}.

@@ -6,22 +6,26 @@
 namespace semloc {
 
 namespace {
+bool passes(const std::optional<LabelSet>& filter, int class_id) {
+  return !filter || filter->has(class_id);
+}
+
 bool contains(const cv::Rect2f& r, const cv::Point2f& p) {
   return p.x >= r.x && p.x <= r.x + r.width && p.y >= r.y && p.y <= r.y + r.height;
 }
 }  // namespace
 
 LabelSet labelsAt(const cv::Point2f& p, const std::vector<Detection>& detections,
-                  uint64_t class_filter) {
-  LabelSet s = 0;
+                  const std::optional<LabelSet>& class_filter) {
+  LabelSet s;
   for (const auto& d : detections)
-    if (((class_filter >> d.class_id) & 1u) && contains(d.box, p)) s |= LabelSet{1} << d.class_id;
+    if (passes(class_filter, d.class_id) && contains(d.box, p)) s.set(d.class_id);
   return s;
 }
 
 std::vector<LabelSet> labelKeypoints(const std::vector<cv::KeyPoint>& keypoints,
                                      const std::vector<Detection>& detections,
-                                     uint64_t class_filter) {
+                                     const std::optional<LabelSet>& class_filter) {
   std::vector<LabelSet> out(keypoints.size());
   for (size_t i = 0; i < keypoints.size(); ++i)
     out[i] = labelsAt(keypoints[i].pt, detections, class_filter);
@@ -29,10 +33,10 @@ std::vector<LabelSet> labelKeypoints(const std::vector<cv::KeyPoint>& keypoints,
 }
 
 cv::Mat maskFromDetections(const std::vector<Detection>& detections, cv::Size size,
-                           uint64_t class_filter) {
+                           const std::optional<LabelSet>& class_filter) {
   cv::Mat mask = cv::Mat::zeros(size, CV_8U);
   for (const auto& d : detections) {
-    if (!((class_filter >> d.class_id) & 1u)) continue;
+    if (!passes(class_filter, d.class_id)) continue;
     // Pixel (u, v) is inside when its centre lies in the box.
     const int x0 = std::max(0, static_cast<int>(std::ceil(d.box.x)));
     const int y0 = std::max(0, static_cast<int>(std::ceil(d.box.y)));
@@ -45,7 +49,7 @@ cv::Mat maskFromDetections(const std::vector<Detection>& detections, cv::Size si
 }
 
 cv::Mat maskForClass(const std::vector<Detection>& detections, cv::Size size, int class_id) {
-  return maskFromDetections(detections, size, uint64_t{1} << class_id);
+  return maskFromDetections(detections, size, LabelSet::of(class_id));
 }
 
 }  // namespace semloc

@@ -254,7 +254,7 @@ SynthSummary SynthGenerator::write(const fs::path& out,
     sift = createExtractor(eo);
   }
   const ClassSet& classes = world_->classes;
-  const uint64_t static_mask = classes.staticMask();
+  const LabelSet static_mask = classes.staticMask();
   std::vector<std::set<int>> changed(sessions_.size());
   for (size_t s = 0; s < sessions_.size(); ++s) changed[s] = sessions_[s].changedIds();
 
@@ -293,7 +293,7 @@ SynthSummary SynthGenerator::write(const fs::path& out,
             const int y = std::clamp(static_cast<int>(std::lround(k.pt.y)), 0, f.gray.rows - 1);
             const int id = f.ids_gray.at<uint16_t>(y, x);
             if (id == 0) ++r.kp_wall;
-            if (labelsAt(k.pt, r.gt_gray, static_mask) != 0) ++r.kp_static;
+            if (labelsAt(k.pt, r.gt_gray, static_mask).any()) ++r.kp_static;
             if (changed[job.session].count(id)) ++r.kp_changed;
           }
         }
