@@ -41,7 +41,13 @@ std::vector<std::string> splitCsv(const std::string& line) {
   return out;
 }
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+// The path in single quotes (built by append: GCC 12 warns falsely on "'" + string).
+std::string q(const fs::path& p) {
+  std::string s(1, '\'');
+  s += p.string();
+  s += '\'';
+  return s;
+}
 
 class DetectCli : public ::testing::Test {
  protected:

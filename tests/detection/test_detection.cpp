@@ -14,7 +14,7 @@ namespace {
 
 nlohmann::json cardJson(const std::string& decoder, int classes) {
   nlohmann::json names = nlohmann::json::array();
-  for (int c = 0; c < classes; ++c) names.push_back("c" + std::to_string(c));
+  for (int c = 0; c < classes; ++c) names.push_back(std::string(1, 'c') += std::to_string(c));
   return {{"decoder", decoder},
           {"input", {{"width", 64}, {"height", 32}}},
           {"classes", names},

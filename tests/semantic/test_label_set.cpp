@@ -48,7 +48,8 @@ TEST(LabelSet, IdsBeyondSixtyFour) {
 
 TEST(ClassSet, EightyClassesAndMore) {
   std::vector<SemanticClass> c;
-  for (int i = 0; i < 80; ++i) c.push_back({"c" + std::to_string(i), i, i % 10 == 0});
+  for (int i = 0; i < 80; ++i)
+    c.push_back({std::string(1, 'c') += std::to_string(i), i, i % 10 == 0});
   const ClassSet s(c);
   EXPECT_EQ(s.allMask().count(), 80);
   EXPECT_EQ(s.staticMask().ids(), (std::vector<int>{0, 10, 20, 30, 40, 50, 60, 70}));
