@@ -201,13 +201,13 @@ TEST_F(MapBuildTest, CorruptFilesFailCleanly) {
   // Wrong version: the envelope's version varint follows the magic ("\x0a\x0asemloc-map\x10").
   std::string v = bytes;
   ASSERT_EQ(v.substr(0, 13), std::string("\x0a\x0asemloc-map\x10", 13));
-  ASSERT_EQ(v[13], '\x01');
-  v[13] = '\x02';
+  ASSERT_EQ(v[13], '\x01');  // ISS classes (ids < 64): version 1, the narrow-label layout
+  v[13] = '\x03';            // versions 1 and 2 are read; 3 is not
   try {
-    parseMap(v, "v2.map");
+    parseMap(v, "v3.map");
     ADD_FAILURE() << "wrong version accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("version 2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("version 3"), std::string::npos) << e.what();
   }
   // Not a map at all, and a missing file.
   EXPECT_THROW(parseMap("hello world, not a map", "text.map"), InputError);
