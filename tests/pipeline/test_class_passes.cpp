@@ -47,7 +47,7 @@ TEST(ClassPasses, OnePassPerClassEachKeypointInItsClassBoxes) {
                                        {kVent, 0.9f, cv::Rect2f(200, 20, 60, 60)},
                                        {kLight, 0.9f, cv::Rect2f(60, 120, 150, 100)},
                                        {kBag, 0.9f, cv::Rect2f(230, 140, 80, 80)}};
-  const uint64_t classes = (uint64_t{1} << kVent) | (uint64_t{1} << kLight);
+  const LabelSet classes = LabelSet::of(kVent) | LabelSet::of(kLight);
   ExtractorOptions sift;
   sift.max_features = 300;
   for (PrePasses p : {PrePasses::kPerClassArea, PrePasses::kPerClassFixed}) {
@@ -59,8 +59,8 @@ TEST(ClassPasses, OnePassPerClassEachKeypointInItsClassBoxes) {
     int vents = 0, lights = 0;
     for (size_t i = 0; i < f.size(); ++i) {
       const cv::Point2f pt = f.keypoints[i].pt;
-      ASSERT_TRUE(labels[i] == (LabelSet{1} << kVent) || labels[i] == (LabelSet{1} << kLight));
-      const int c = labels[i] == (LabelSet{1} << kVent) ? kVent : kLight;
+      ASSERT_TRUE(labels[i] == (LabelSet::of(kVent)) || labels[i] == (LabelSet::of(kLight)));
+      const int c = labels[i] == (LabelSet::of(kVent)) ? kVent : kLight;
       (c == kVent ? vents : lights)++;
       bool inside = false;
       for (const Detection& d : dets) inside = inside || (d.class_id == c && d.box.contains(pt));
@@ -69,7 +69,7 @@ TEST(ClassPasses, OnePassPerClassEachKeypointInItsClassBoxes) {
     // Passes in class id order: the vents' keypoints first.
     EXPECT_GT(vents, 0);
     EXPECT_GT(lights, 0);
-    for (int i = 0; i < vents; ++i) EXPECT_EQ(labels[i], LabelSet{1} << kVent);
+    for (int i = 0; i < vents; ++i) EXPECT_EQ(labels[i], LabelSet::of(kVent));
     if (p == PrePasses::kPerClassFixed) {
       EXPECT_LE(vents, 50);
       EXPECT_LE(lights, 50);

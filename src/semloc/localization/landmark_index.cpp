@@ -6,13 +6,13 @@ namespace semloc {
 
 namespace {
 
-bool passes(const SparseMap& map, int landmark, const std::optional<uint64_t>& class_filter,
-            uint64_t exclude_classes) {
+bool passes(const SparseMap& map, int landmark, const std::optional<LabelSet>& class_filter,
+            const LabelSet& exclude_classes) {
   if (landmark < 0) return false;
   const int c = map.landmarks[landmark].class_id;
-  if (c >= 0 && ((exclude_classes >> c) & 1u)) return false;
+  if (c >= 0 && exclude_classes.has(c)) return false;
   if (!class_filter) return true;
-  return c >= 0 && ((*class_filter >> c) & 1u);
+  return c >= 0 && class_filter->has(c);
 }
 
 int descriptorNorm(const SparseMap& map) {
@@ -22,8 +22,8 @@ int descriptorNorm(const SparseMap& map) {
 }  // namespace
 
 LandmarkIndex::LandmarkIndex(const SparseMap& map, int frame,
-                             const std::optional<uint64_t>& class_filter,
-                             const MatcherOptions& options, uint64_t exclude_classes) {
+                             const std::optional<LabelSet>& class_filter,
+                             const MatcherOptions& options, const LabelSet& exclude_classes) {
   const MapFrame& f = map.frames[frame];
   for (int k = 0; k < static_cast<int>(f.size()); ++k)
     if (passes(map, f.landmark[k], class_filter, exclude_classes)) keypoints_.push_back(k);
@@ -43,9 +43,9 @@ std::vector<cv::DMatch> LandmarkIndex::match(const cv::Mat& query,
 }
 
 std::vector<LandmarkIndex> buildLandmarkIndexes(const SparseMap& map,
-                                                const std::optional<uint64_t>& class_filter,
+                                                const std::optional<LabelSet>& class_filter,
                                                 const MatcherOptions& options,
-                                                uint64_t exclude_classes) {
+                                                const LabelSet& exclude_classes) {
   std::vector<LandmarkIndex> out;
   out.reserve(map.frames.size());
   for (int f = 0; f < static_cast<int>(map.frames.size()); ++f)
@@ -53,18 +53,17 @@ std::vector<LandmarkIndex> buildLandmarkIndexes(const SparseMap& map,
   return out;
 }
 
-std::vector<ClassLandmarkIndexes> buildClassLandmarkIndexes(const SparseMap& map, uint64_t classes,
+std::vector<ClassLandmarkIndexes> buildClassLandmarkIndexes(const SparseMap& map,
+                                                            const LabelSet& classes,
                                                             const MatcherOptions& options) {
   std::vector<ClassLandmarkIndexes> out(map.frames.size());
   for (int f = 0; f < static_cast<int>(map.frames.size()); ++f) {
-    uint64_t present = 0;
+    LabelSet present;
     for (const int l : map.frames[f].landmark)
-      if (l >= 0 && map.landmarks[l].class_id >= 0)
-        present |= uint64_t{1} << map.landmarks[l].class_id;
-    for (int c = 0; c < 64; ++c) {
-      if (!((present & classes) >> c & 1u)) continue;
+      if (l >= 0 && map.landmarks[l].class_id >= 0) present.set(map.landmarks[l].class_id);
+    for (const int c : (present & classes).ids()) {
       out[f].class_ids.push_back(c);
-      out[f].indexes.emplace_back(map, f, uint64_t{1} << c, options);
+      out[f].indexes.emplace_back(map, f, LabelSet::of(c), options);
     }
   }
   return out;

@@ -19,8 +19,8 @@ class LandmarkIndex {
   // class_filter: keep landmarks whose class bit is set (unlabelled landmarks never pass);
   // nullopt keeps every landmark. exclude_classes: drop landmarks of these classes (unlabelled
   // landmarks pass), e.g. the movable classes.
-  LandmarkIndex(const SparseMap& map, int frame, const std::optional<uint64_t>& class_filter,
-                const MatcherOptions& options, uint64_t exclude_classes = 0);
+  LandmarkIndex(const SparseMap& map, int frame, const std::optional<LabelSet>& class_filter,
+                const MatcherOptions& options, const LabelSet& exclude_classes = {});
 
   // Ratio-test matches of the query rows: queryIdx = query row, trainIdx = map keypoint index
   // of the frame, in query row order. `reverse` (options.mutual): the query rows' FrameMatcher.
@@ -40,13 +40,14 @@ struct ClassLandmarkIndexes {
 };
 
 // Per map frame, one index per class of `classes` (a class bit mask) present in the frame.
-std::vector<ClassLandmarkIndexes> buildClassLandmarkIndexes(const SparseMap& map, uint64_t classes,
+std::vector<ClassLandmarkIndexes> buildClassLandmarkIndexes(const SparseMap& map,
+                                                            const LabelSet& classes,
                                                             const MatcherOptions& options);
 
 // One LandmarkIndex per map frame (class_filter and exclude_classes as LandmarkIndex's).
 std::vector<LandmarkIndex> buildLandmarkIndexes(const SparseMap& map,
-                                                const std::optional<uint64_t>& class_filter,
+                                                const std::optional<LabelSet>& class_filter,
                                                 const MatcherOptions& options,
-                                                uint64_t exclude_classes = 0);
+                                                const LabelSet& exclude_classes = {});
 
 }  // namespace semloc

@@ -72,20 +72,19 @@ void appendPass(const Features& more, int class_id, Features& all, std::vector<L
   else if (more.descriptors.rows > 0)
     cv::vconcat(all.descriptors, more.descriptors, all.descriptors);
   all.keypoints.insert(all.keypoints.end(), more.keypoints.begin(), more.keypoints.end());
-  labels.insert(labels.end(), more.size(), LabelSet{1} << class_id);
+  labels.insert(labels.end(), more.size(), LabelSet::of(class_id));
 }
 
 }  // namespace
 
 Features extractPerClass(const cv::Mat& gray, const std::vector<Detection>& detections,
-                         uint64_t classes, const ExtractorOptions& extractor_options,
+                         const LabelSet& classes, const ExtractorOptions& extractor_options,
                          PrePasses passes, int fixed_budget, std::vector<LabelSet>& labels) {
   require(passes != PrePasses::kUnion, "extractPerClass: per-class pass rules only");
   std::vector<int> ids;
   std::vector<cv::Mat> masks;
   std::vector<double> areas;
-  for (int c = 0; c < 64; ++c) {
-    if (!((classes >> c) & 1u)) continue;
+  for (const int c : classes.ids()) {
     cv::Mat m = maskForClass(detections, gray.size(), c);
     const int area = cv::countNonZero(m);
     if (area == 0) continue;
@@ -108,7 +107,7 @@ Features extractPerClass(const cv::Mat& gray, const std::vector<Detection>& dete
     }
     Features f = createExtractor(pass)->extract(gray, masks[i]);
     // Sub-pixel refinement can move a keypoint just outside its box: keep those inside.
-    const std::vector<LabelSet> in = labelKeypoints(f.keypoints, detections, LabelSet{1} << ids[i]);
+    const std::vector<LabelSet> in = labelKeypoints(f.keypoints, detections, LabelSet::of(ids[i]));
     Features kept;
     kept.norm = f.norm;
     kept.descriptors = cv::Mat(0, f.descriptors.cols, f.descriptors.type());

@@ -40,7 +40,7 @@ PassBudget classPassBudget(const ExtractorOptions& extractor, PrePasses passes, 
 // (the strongest responses kept), each keypoint labelled with its pass's class only. Passes in
 // class id order, keypoints in pass order.
 Features extractPerClass(const cv::Mat& gray, const std::vector<Detection>& detections,
-                         uint64_t classes, const ExtractorOptions& extractor_options,
+                         const LabelSet& classes, const ExtractorOptions& extractor_options,
                          PrePasses passes, int fixed_budget, std::vector<LabelSet>& labels);
 
 }  // namespace semloc

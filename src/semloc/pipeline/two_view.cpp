@@ -57,12 +57,11 @@ void keepLabelled(Features& f, std::vector<LabelSet>& labels) {
 // network pass per class on the image masked to that class's boxes, a fixed number of points per
 // pass; each keypoint carries the one class of its pass.
 void perClassFeatures(const TwoViewImage& img, const FeatureExtractor& extractor,
-                      uint64_t class_filter, Features& features, std::vector<LabelSet>& labels) {
+                      const LabelSet& class_filter, Features& features, std::vector<LabelSet>& labels) {
   features = Features{};
   features.descriptors = cv::Mat(0, 0, CV_32F);
   labels.clear();
-  for (int c = 0; c < 64; ++c) {
-    if (!hasLabel(class_filter, c)) continue;
+  for (const int c : class_filter.ids()) {
     const cv::Mat mask = maskForClass(img.detections, img.gray.size(), c);
     if (cv::countNonZero(mask) == 0) continue;
     const Features f = extractor.extract(img.gray, mask);
@@ -72,7 +71,7 @@ void perClassFeatures(const TwoViewImage& img, const FeatureExtractor& extractor
       features.descriptors = f.descriptors.clone();
     else if (!f.descriptors.empty())
       cv::vconcat(features.descriptors, f.descriptors, features.descriptors);
-    labels.insert(labels.end(), f.size(), LabelSet{1} << c);
+    labels.insert(labels.end(), f.size(), LabelSet::of(c));
   }
 }
 
@@ -82,7 +81,7 @@ void perClassFeatures(const TwoViewImage& img, const FeatureExtractor& extractor
 // when given, else extract them. A learned extractor without masked_input runs its network once
 // and selects keypoints by the union mask (the network's cost does not shrink with a mask).
 void twoViewFeatures(const TwoViewImage& img, const FeatureExtractor& extractor, bool masked,
-                     uint64_t class_filter, const TwoViewOptions& options, Features& features,
+                     const LabelSet& class_filter, const TwoViewOptions& options, Features& features,
                      std::vector<LabelSet>& labels) {
   if (masked && extractor.options().masked_input)
     return perClassFeatures(img, extractor, class_filter, features, labels);
@@ -101,7 +100,7 @@ void twoViewFeatures(const TwoViewImage& img, const FeatureExtractor& extractor,
 // The mode's matches: plain (baseline), within each class (pre), or class-consistent after
 // matching (post). SURF's Laplacian signs: only same-sign pairs are candidates
 // (MatcherOptions::laplacian_sign).
-std::vector<cv::DMatch> twoViewMatches(const TwoViewResult& r, uint64_t class_filter,
+std::vector<cv::DMatch> twoViewMatches(const TwoViewResult& r, const LabelSet& class_filter,
                                        const TwoViewOptions& options) {
   const auto signs0 = laplacianSigns(r.features0.keypoints, options.extractor.name);
   const auto signs1 = laplacianSigns(r.features1.keypoints, options.extractor.name);
@@ -141,7 +140,7 @@ void twoViewPose(const TwoViewImage& a, const TwoViewImage& b, const TwoViewOpti
 TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const ClassSet& classes,
                          const TwoViewOptions& options) {
   options.Check();
-  const uint64_t class_filter = options.static_only ? classes.staticMask() : classes.allMask();
+  const LabelSet class_filter = options.static_only ? classes.staticMask() : classes.allMask();
   const auto extractor = createExtractor(options.extractor);
   const bool masked = options.mode == TwoViewMode::kPre;
   TwoViewResult r;
