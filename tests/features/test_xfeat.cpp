@@ -189,8 +189,9 @@ TEST(XFeatModel, BadModelsGiveOneClearError) {
     } catch (const InputError& e) {
       const std::string what = e.what();
       EXPECT_NE(what.find(path.string()), std::string::npos) << what;
-      if (path.filename() != "missing.onnx")
+      if (path.filename() != "missing.onnx") {
         EXPECT_NE(what.find("[1,3,480,640]"), std::string::npos) << what;
+      }
     }
   }
   // The CLI: exit 2 and one line naming the file.
