@@ -59,6 +59,9 @@ void registerSynth(CLI::App& app) {
   cmd->add_option("--stats-frames", o.stats_frames,
                   "Frames per sequence for the realism statistics (0 = off)")
       ->capture_default_str();
+  cmd->add_flag("--changed-masks", o.changed_masks,
+                "Also write changed/ and changed_raw/: per-frame changed-pixel ground truth (128 = "
+                "changed rack-front region, 255 = moved/added object)");
   cmd->add_option("--textures", o.texture_dir,
                   "Folder of real ISS images for wall textures (missing = procedural)")
       ->capture_default_str();

@@ -95,6 +95,7 @@ TEST(SynthChanges, NoneDiffersFromYear0OnlyByLightingAndNoise) {
   for (size_t s = 1; s < gen.sessionCount(); ++s) {
     const Session& q = gen.session(s);
     EXPECT_TRUE(q.changes.empty());
+    EXPECT_TRUE(q.regions.empty());
     ASSERT_EQ(q.state.objects.size(), y0.objects.size());
     for (size_t i = 0; i < y0.objects.size(); ++i) {
       EXPECT_EQ(q.state.objects[i].id, y0.objects[i].id);
@@ -159,6 +160,78 @@ TEST(SynthChanges, HeavyChangesExactlyTheListedObjects) {
     EXPECT_GE(differing.size(), 2u) << q.name << ": the changes should be in view";
   }
   EXPECT_GT(changed_seen, 6);
+}
+
+// The changed-pixel ground truth is exact: rendered with the same lighting and noise, a heavy
+// session and year 0 agree bit for bit wherever the mask written for the frame is 0, and every
+// rack-front region listed in changes.json (and in view) renders differently.
+TEST(SynthChanges, ChangedPixelGroundTruthIsExact) {
+  SynthOptions o = smallSynthOptions({"td_yaw", "iva_kibo_rot"}, 3, 2);
+  o.changes = ChangeLevel::kHeavy;
+  const SynthGenerator gen(o);
+  const SceneState& y0 = gen.world().year0;
+  int regions_checked = 0;
+  std::set<std::string> kinds;
+  for (size_t s = 1; s < gen.sessionCount(); ++s) {
+    const Session& q = gen.session(s);
+    ASSERT_GE(q.regions.size(), 10u) << q.name << ": rack fronts should change when heavy";
+    const std::set<int> changed = q.changedIds();
+    for (int f = 0; f < gen.path(s).frames; ++f) {
+      const Rigid3 pose = gen.path(s).pose(f);
+      const SynthFrame a = gen.renderWith(q.state, q.lighting, pose, 7);
+      const SynthFrame b = gen.renderWith(y0, q.lighting, pose, 7);
+      std::map<int, std::pair<double, int>> diff;  // region id -> (sum |a - b|, pixels)
+      for (int y = 0; y < a.ids_gray.rows; ++y)
+        for (int x = 0; x < a.ids_gray.cols; ++x) {
+          const int ia = a.ids_gray.at<uint16_t>(y, x), ib = b.ids_gray.at<uint16_t>(y, x);
+          const bool listed = changed.count(ia) || changed.count(ib);
+          const int d = std::abs(a.gray.at<uint8_t>(y, x) - b.gray.at<uint8_t>(y, x));
+          if (!listed) {
+            // Unlisted content renders identically (bilinear rectification mixes a pixel with
+            // its raw neighbours, so only pixels away from changed ones are compared).
+            bool near_changed = false;
+            for (int dy = -2; dy <= 2 && !near_changed; ++dy)
+              for (int dx = -2; dx <= 2 && !near_changed; ++dx) {
+                const int yy = std::clamp(y + dy, 0, a.ids_gray.rows - 1);
+                const int xx = std::clamp(x + dx, 0, a.ids_gray.cols - 1);
+                near_changed = changed.count(a.ids_gray.at<uint16_t>(yy, xx)) ||
+                               changed.count(b.ids_gray.at<uint16_t>(yy, xx));
+              }
+            if (!near_changed)
+              ASSERT_EQ(d, 0) << q.name << " frame " << f << ": unlisted pixel (" << x << ", " << y
+                              << ") differs";
+          } else if (changed.count(ia)) {
+            diff[ia].first += d;
+            ++diff[ia].second;
+          }
+        }
+      for (const RegionChange& r : q.regions) {
+        const auto it = diff.find(r.id);
+        if (it == diff.end() || it->second.second < 150) continue;
+        EXPECT_GT(it->second.first / it->second.second, 2.0)
+            << q.name << ": region " << r.id << " (" << r.change << ") renders as in year 0";
+        ++regions_checked;
+        kinds.insert(r.change);
+      }
+    }
+  }
+  EXPECT_GT(regions_checked, 10);
+  EXPECT_GE(kinds.size(), 4u);
+}
+
+TEST(SynthDataset, ChangedMasksAreWrittenOnRequest) {
+  test::TempDir tmp;
+  SynthOptions o = smallSynthOptions({"td_yaw"}, 2, 2);
+  o.changed_masks = true;
+  generateSynthDataset(o, tmp / "d");
+  const auto list = readImageList(tmp / "d" / "td_yaw" / "gray.txt");
+  ASSERT_EQ(list.size(), 2u);
+  const fs::path m = tmp / "d" / "td_yaw" / "changed" / (std::to_string(list[0].first) + ".png");
+  const cv::Mat mask = loadGray(m);
+  EXPECT_EQ(mask.size(), cv::Size(640, 440));
+  EXPECT_GT(cv::countNonZero(mask == 128), 1000) << "changed rack fronts in view";
+  EXPECT_TRUE(
+      fs::exists(tmp / "d" / "td_yaw" / "changed_raw" / (std::to_string(list[0].first) + ".png")));
 }
 
 TEST(SynthDataset, SameSeedSameFilesDifferentSeedDifferentScene) {

@@ -3,7 +3,9 @@
 // that matches the map consistently at its old place.
 #include <gtest/gtest.h>
 
+#include "semloc/features/extractor.h"
 #include "semloc/synth/generator.h"
+#include "semloc/synth/lookalike.h"
 #include "synth/synth_test_util.h"
 
 namespace semloc {
@@ -29,6 +31,23 @@ TEST(SynthRealism, DefaultSceneStatistics) {
   EXPECT_GT(st.heavy_frames, 0);
   EXPECT_GE(st.changed_share_heavy, 0.15);
   EXPECT_GE(st.moved_object_inliers, 20);
+}
+
+// Every static instance has its own appearance: another instance of the class matches at most
+// half as often as a second view of the same instance.
+TEST(SynthRealism, StaticInstancesAreDistinct) {
+  const SynthGenerator gen(test::smallSynthOptions({"td_yaw"}, 1, 1));
+  ExtractorOptions eo;
+  eo.name = "sift";
+  const auto sift = createExtractor(eo);
+  const auto la = lookAlikeness(gen.world(), gen.world().year0, *sift, 5);
+  for (const std::string kind : {"handrail", "vent", "light", "sign"}) {
+    ASSERT_TRUE(la.count(kind)) << kind;
+    const LookAlike& l = la.at(kind);
+    EXPECT_GE(l.instances, 2) << kind;
+    EXPECT_GT(l.same, 0.2) << kind;
+    EXPECT_LE(l.different, 0.5 * l.same) << kind;
+  }
 }
 
 }  // namespace

@@ -64,8 +64,48 @@ struct FrameRecord {
   std::vector<Detection> gt_gray, gt_raw, det_gray, det_raw;
   std::vector<int> visible;
   bool sampled = false;
-  int kp = 0, kp_wall = 0, kp_static = 0, kp_changed = 0, wall_px = 0, px = 0;
+  int kp = 0, kp_wall = 0, kp_static = 0, kp_changed = 0, kp_rack = 0, wall_px = 0, px = 0;
+  double static_area = 0;                            // share of the gray/ image in static boxes
+  std::map<std::string, std::pair<int, int>> kinds;  // kind -> (features, pixels)
 };
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Share of an image of `size` inside the union of the static-class boxes of `boxes`.
+double staticAreaShare(const std::vector<Detection>& boxes, cv::Size size, uint64_t static_mask) {
+  cv::Mat m(size, CV_8U, cv::Scalar(0));
+  for (const Detection& d : boxes) {
+    if (d.class_id < 0 || d.class_id >= 64 || !((static_mask >> d.class_id) & 1)) continue;
+    const cv::Rect r(
+        cv::Point(static_cast<int>(std::lround(d.box.x)), static_cast<int>(std::lround(d.box.y))),
+        cv::Point(static_cast<int>(std::lround(d.box.x + d.box.width)),
+                  static_cast<int>(std::lround(d.box.y + d.box.height))));
+    m(r & cv::Rect(0, 0, size.width, size.height)).setTo(255);
+  }
+  return static_cast<double>(cv::countNonZero(m)) / static_cast<double>(m.total());
+}
+
+// Changed-pixel ground truth: 128 on changed rack-front regions, 255 on other changed objects.
+cv::Mat changedMask(const cv::Mat& ids, const std::set<int>& rack, const std::set<int>& changed) {
+  cv::Mat m(ids.size(), CV_8U, cv::Scalar(0));
+  for (int y = 0; y < ids.rows; ++y) {
+    const uint16_t* in = ids.ptr<uint16_t>(y);
+    uint8_t* o = m.ptr<uint8_t>(y);
+    for (int x = 0; x < ids.cols; ++x) {
+      if (!in[x]) continue;
+      if (rack.count(in[x]))
+        o[x] = 128;
+      else if (changed.count(in[x]))
+        o[x] = 255;
+    }
+  }
+  return m;
+}
 
 }  // namespace
 
@@ -85,6 +125,22 @@ std::string RealismStats::toText() const {
   if (heavy_frames > 0)
     s << "  share on changed objects (heavy)    " << num(100 * changed_share_heavy, 1)
       << " %  over " << heavy_frames << " frames (target >= 15 %)\n";
+  s << "  static-box area, median (lowest seq) " << num(100 * static_area_share, 1) << " % ("
+    << num(100 * static_area_share_min_sequence, 1) << " % " << static_area_min_sequence
+    << ")  (target 15-35 %, no sequence below 8 %)\n";
+  if (!query_level.empty())
+    s << "  " << query_level << " frames, median share on changed rack fronts / objects  "
+      << num(100 * changed_rack_share, 1) << " % / " << num(100 * changed_object_share, 1)
+      << " %  (target heavy >= 35 %, light 10-25 %)\n";
+  if (!kind_features_per_mpix.empty()) {
+    s << "  features per megapixel by kind     ";
+    for (const auto& [k, v] : kind_features_per_mpix) s << " " << k << " " << num(v, 0);
+    s << "\n";
+  }
+  for (const auto& [k, l] : look_alike)
+    s << "  look-alikeness " << std::left << std::setw(9) << k << std::right
+      << "           same instance " << num(100 * l.same, 1) << " %, other instance "
+      << num(100 * l.different, 1) << " %  (" << l.instances << " instances)\n";
   if (!moved_object_sequence.empty())
     s << "  moved object vs map: homography     " << moved_object_inliers << " inliers ("
       << moved_object_name << " in " << moved_object_sequence << ")\n";
@@ -92,6 +148,8 @@ std::string RealismStats::toText() const {
 }
 
 nlohmann::json RealismStats::toJson() const {
+  nlohmann::json la = nlohmann::json::object();
+  for (const auto& [k, l] : look_alike) la[k] = l.toJson();
   return {{"frames", frames},
           {"features_per_frame", features_per_frame},
           {"features_per_mpix", features_per_mpix},
@@ -104,7 +162,15 @@ nlohmann::json RealismStats::toJson() const {
           {"heavy_frames", heavy_frames},
           {"moved_object_inliers", moved_object_inliers},
           {"moved_object_sequence", moved_object_sequence},
-          {"moved_object_name", moved_object_name}};
+          {"moved_object_name", moved_object_name},
+          {"static_area_share", static_area_share},
+          {"static_area_share_min_sequence", static_area_share_min_sequence},
+          {"static_area_min_sequence", static_area_min_sequence},
+          {"query_level", query_level},
+          {"changed_rack_share", changed_rack_share},
+          {"changed_object_share", changed_object_share},
+          {"kind_features_per_mpix", kind_features_per_mpix},
+          {"look_alike", la}};
 }
 
 std::string SynthSummary::toText() const {
@@ -255,8 +321,13 @@ SynthSummary SynthGenerator::write(const fs::path& out,
   }
   const ClassSet& classes = world_->classes;
   const uint64_t static_mask = classes.staticMask();
-  std::vector<std::set<int>> changed(sessions_.size());
-  for (size_t s = 0; s < sessions_.size(); ++s) changed[s] = sessions_[s].changedIds();
+  std::vector<std::set<int>> changed(sessions_.size()), rack(sessions_.size());
+  std::vector<std::map<int, std::string>> kind_of(sessions_.size());
+  for (size_t s = 0; s < sessions_.size(); ++s) {
+    changed[s] = sessions_[s].changedIds();
+    rack[s] = sessions_[s].rackChangeIds();
+    for (const SceneObject& o : sessions_[s].state.objects) kind_of[s][o.id] = o.kind;
+  }
 
   std::atomic<size_t> next{0};
   std::mutex mu;
@@ -273,6 +344,12 @@ SynthSummary SynthGenerator::write(const fs::path& out,
         const std::string name = std::to_string(f.timestamp_ns) + ".png";
         writePng(dir / "gray" / name, f.gray);
         writePng(dir / "gray_raw" / name, f.raw);
+        if (opt_.changed_masks) {
+          writePng(dir / "changed" / name,
+                   changedMask(f.ids_gray, rack[job.session], changed[job.session]));
+          writePng(dir / "changed_raw" / name,
+                   changedMask(f.ids_raw, rack[job.session], changed[job.session]));
+        }
         FrameRecord& r = records[job.session][job.frame];
         r.timestamp_ns = f.timestamp_ns;
         r.pose = f.T_world_cam;
@@ -283,18 +360,43 @@ SynthSummary SynthGenerator::write(const fs::path& out,
             mixSeed(opt_.seed, 0xDE7EC7, job.session, static_cast<uint64_t>(job.frame));
         r.det_gray = noisyDetections(f.gt_gray, f.gray.size(), classes, detector, det_seed);
         r.det_raw = noisyDetections(f.gt_raw, f.raw.size(), classes, detector, det_seed);
+        r.static_area = staticAreaShare(r.gt_gray, f.gray.size(), static_mask);
         if (r.sampled && sift) {
+          const auto& kinds = kind_of[job.session];
+          auto kindAt = [&](int id) {
+            if (id == 0) return std::string("wall");
+            const auto it = kinds.find(id);
+            return it == kinds.end() ? std::string("wall") : it->second;
+          };
+          auto rack_overlay = [&](int id) {
+            const auto it = kinds.find(id);
+            return it != kinds.end() && it->second == "rack_change";
+          };
+          for (int y = 0; y < f.ids_gray.rows; ++y) {
+            const uint16_t* row = f.ids_gray.ptr<uint16_t>(y);
+            int x = 0;
+            while (x < f.ids_gray.cols) {  // runs of one id
+              int e = x;
+              while (e < f.ids_gray.cols && row[e] == row[x]) ++e;
+              r.kinds[kindAt(row[x])].second += e - x;
+              x = e;
+            }
+          }
           const Features feats = sift->extract(f.gray);
           r.kp = static_cast<int>(feats.size());
           r.px = static_cast<int>(f.ids_gray.total());
-          r.wall_px = r.px - cv::countNonZero(f.ids_gray);
+          r.wall_px = r.kinds["wall"].second + r.kinds["rack_change"].second;
           for (const cv::KeyPoint& k : feats.keypoints) {
             const int x = std::clamp(static_cast<int>(std::lround(k.pt.x)), 0, f.gray.cols - 1);
             const int y = std::clamp(static_cast<int>(std::lround(k.pt.y)), 0, f.gray.rows - 1);
             const int id = f.ids_gray.at<uint16_t>(y, x);
-            if (id == 0) ++r.kp_wall;
+            if (id == 0 || rack_overlay(id)) ++r.kp_wall;  // rack fronts, changed or not
             if (labelsAt(k.pt, r.gt_gray, static_mask) != 0) ++r.kp_static;
-            if (changed[job.session].count(id)) ++r.kp_changed;
+            if (rack[job.session].count(id))
+              ++r.kp_rack;
+            else if (changed[job.session].count(id))
+              ++r.kp_changed;
+            ++r.kinds[kindAt(id)].first;
           }
         }
         std::lock_guard<std::mutex> lock(mu);
@@ -362,10 +464,28 @@ SynthSummary SynthGenerator::write(const fs::path& out,
   summary.sequences = static_cast<int>(sessions_.size());
   summary.frames = static_cast<int>(jobs.size());
   RealismStats& st = summary.stats;
+  {
+    std::vector<double> all;
+    st.static_area_share_min_sequence = 1;
+    for (size_t s = 1; s < sessions_.size(); ++s) {
+      std::vector<double> seq;
+      for (const FrameRecord& r : records[s]) seq.push_back(r.static_area);
+      all.insert(all.end(), seq.begin(), seq.end());
+      const double m = median(seq);
+      if (m < st.static_area_share_min_sequence) {
+        st.static_area_share_min_sequence = m;
+        st.static_area_min_sequence = sessions_[s].name;
+      }
+    }
+    st.static_area_share = median(all);
+    if (sessions_.size() < 2) st.static_area_share_min_sequence = 0;
+  }
   if (sift) {
     long kp = 0, wall = 0, stat = 0;
     double wall_px = 0, obj_px = 0;
     double changed_sum = 0;
+    std::vector<double> rack_shares, object_shares;
+    std::map<std::string, double> kind_kp, kind_px;
     for (size_t s = 0; s < sessions_.size(); ++s)
       for (const FrameRecord& r : records[s]) {
         if (!r.sampled) continue;
@@ -376,10 +496,26 @@ SynthSummary SynthGenerator::write(const fs::path& out,
         wall_px += r.wall_px;
         obj_px += r.px - r.wall_px;
         if (s > 0 && sessions_[s].level == ChangeLevel::kHeavy && r.kp > 0) {
-          changed_sum += static_cast<double>(r.kp_changed) / r.kp;
+          changed_sum += static_cast<double>(r.kp_changed + r.kp_rack) / r.kp;
           ++st.heavy_frames;
         }
+        if (s > 0 && sessions_[s].level != ChangeLevel::kNone && r.kp > 0) {
+          rack_shares.push_back(static_cast<double>(r.kp_rack) / r.kp);
+          object_shares.push_back(static_cast<double>(r.kp_changed) / r.kp);
+        }
+        for (const auto& [k, v] : r.kinds) {
+          kind_kp[k] += v.first;
+          kind_px[k] += v.second;
+        }
       }
+    st.query_level = sessions_.size() > 1 && sessions_[1].level != ChangeLevel::kNone
+                         ? changeLevelName(sessions_[1].level)
+                         : "";
+    st.changed_rack_share = median(rack_shares);
+    st.changed_object_share = median(object_shares);
+    for (const auto& [k, px] : kind_px)
+      if (px > 20000) st.kind_features_per_mpix[k] = kind_kp[k] / (px * 1e-6);
+    st.look_alike = lookAlikeness(*world_, world_->year0, *sift);
     st.features_per_frame = st.frames ? static_cast<double>(kp) / st.frames : 0;
     st.features_per_mpix = st.features_per_frame / (gray_cam_.width * gray_cam_.height * 1e-6);
     {

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include "semloc/camera/camera.h"
 #include "semloc/synth/detector_noise.h"
+#include "semloc/synth/lookalike.h"
 #include "semloc/synth/renderer.h"
 #include "semloc/synth/sessions.h"
 #include "semloc/synth/synth_options.h"
@@ -40,6 +42,16 @@ struct RealismStats {
   double static_box_share = 0;          // features inside ground-truth boxes of static classes
   double changed_share_heavy = 0;       // mean over heavy query frames: features on changed objects
   int heavy_frames = 0;
+  // Query frames (all of them): median share of the image inside the union of static-class
+  // boxes, and the lowest per-sequence median.
+  double static_area_share = 0, static_area_share_min_sequence = 0;
+  std::string static_area_min_sequence;
+  // Sampled query frames of the change level (median): features on changed rack-front regions,
+  // features on changed (moved, added, flipped) objects.
+  std::string query_level;
+  double changed_rack_share = 0, changed_object_share = 0;
+  std::map<std::string, double> kind_features_per_mpix;  // "wall" and each object kind
+  std::map<std::string, LookAlike> look_alike;           // static kinds of the year-0 scene
   int moved_object_inliers = 0;  // best homography inlier count on a moved object vs the map
   std::string moved_object_sequence, moved_object_name;
   std::string toText() const;

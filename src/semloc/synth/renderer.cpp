@@ -271,7 +271,10 @@ RenderOutput Renderer::render(const SceneState& state, const Rigid3& T_world_cam
             v = (q.z() + b.half.z()) / (2 * b.half.z());
             ext = std::max(2 * b.half.x(), 2 * b.half.z());
           }
-          texel = tex ? ext / std::max(tex->width(), tex->height()) : 0.002f;
+          // Front faces: texels along x (exact for any aspect ratio); sides: the longer side.
+          texel = !tex            ? 0.002f
+                  : hit_axis == 2 ? ext / tex->width()
+                                  : ext / std::max(tex->width(), tex->height());
         }
         const float cos_i = std::max(0.25f, std::abs(n.dot(d)));
         const float footprint = t_best * pixel_angle_[pix] / cos_i;

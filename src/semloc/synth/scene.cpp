@@ -143,10 +143,12 @@ SceneObject ObjectFactory::make(SynthRng& rng, const std::string& kind) {
     o.footprint_half = {len / 2, 0.02};
   } else if (kind == "vent") {
     const int side = w_.addTexture(t_.plain(rng, 32, 32, 150, 2));
-    o.parts.push_back(box({0.15, 0.1, 0.015}, w_.addTexture(t_.vent(rng)), side));
-    o.footprint_half = {0.15, 0.1};
+    const Eigen::Vector3d half(uniform(rng, 0.16, 0.3), uniform(rng, 0.1, 0.19), 0.015);
+    o.parts.push_back(
+        box(half, w_.addTexture(t_.vent(rng, texW(2 * half.x()), texW(2 * half.y()))), side));
+    o.footprint_half = half.head<2>();
   } else if (kind == "light") {
-    BoxPart p = box({0.3, 0.075, 0.015}, w_.addTexture(t_.lightPanel()),
+    BoxPart p = box({0.3, 0.075, 0.015}, w_.addTexture(t_.lightPanel(rng)),
                     w_.addTexture(t_.plain(rng, 32, 8, 170, 2)));
     p.emissive = true;
     o.parts.push_back(p);
@@ -211,6 +213,15 @@ SceneObject ObjectFactory::make(SynthRng& rng, const std::string& kind) {
   return o;
 }
 
+void ObjectFactory::turnUpright(SceneObject& o) {
+  const Eigen::Matrix3d Rz = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).matrix();
+  for (BoxPart& p : o.parts) {
+    p.R = Rz * p.R;
+    p.center = Rz * p.center;
+  }
+  std::swap(o.footprint_half.x(), o.footprint_half.y());
+}
+
 bool ObjectFactory::placeNear(SynthRng& rng, SceneObject& o, const SceneState& state, int wall,
                               double u, double v, double radius, int ignore_id) const {
   const WallFace& f = w_.walls.at(wall);
@@ -227,7 +238,7 @@ bool ObjectFactory::placeNear(SynthRng& rng, SceneObject& o, const SceneState& s
     if (o.kind != "cable") {
       for (const auto& other : state.objects) {
         if (other.id == ignore_id || other.id == o.id || other.wall != wall ||
-            other.kind == "cable")
+            other.kind == "cable" || other.kind == "rack_change")
           continue;
         if (std::abs(other.footprint_center.x() - cu) <
                 other.footprint_half.x() + o.footprint_half.x() + 0.03 &&
@@ -251,13 +262,15 @@ SynthWorld buildSynthWorld(uint64_t seed, const TextureFactory& textures) {
   w.real_textures = textures.usesRealImages();
   const double L = w.length, W = w.width, H = w.height;
   using V = Eigen::Vector3d;
-  w.walls[0] = {"port", V(0, W / 2, H / 2), V(1, 0, 0), V(0, 0, -1), V(0, 1, 0), L, H, 0, {}};
-  w.walls[1] = {"starboard", V(L, -W / 2, H / 2), V(-1, 0, 0), V(0, 0, -1), V(0, -1, 0), L, H, 0,
+  w.walls[0] = {"port", V(0, W / 2, H / 2), V(1, 0, 0), V(0, 0, -1), V(0, 1, 0), L, H, 0, {}, {}};
+  w.walls[1] = {
+      "starboard", V(L, -W / 2, H / 2), V(-1, 0, 0), V(0, 0, -1), V(0, -1, 0), L, H, 0, {}, {}};
+  w.walls[2] = {"overhead", V(0, -W / 2, H / 2), V(1, 0, 0), V(0, 1, 0), V(0, 0, 1), L, W, 0, {},
                 {}};
-  w.walls[2] = {"overhead", V(0, -W / 2, H / 2), V(1, 0, 0), V(0, 1, 0), V(0, 0, 1), L, W, 0, {}};
-  w.walls[3] = {"deck", V(0, W / 2, -H / 2), V(1, 0, 0), V(0, -1, 0), V(0, 0, -1), L, W, 0, {}};
-  w.walls[4] = {"aft", V(0, -W / 2, H / 2), V(0, 1, 0), V(0, 0, -1), V(-1, 0, 0), W, H, 0, {}};
-  w.walls[5] = {"forward", V(L, W / 2, H / 2), V(0, -1, 0), V(0, 0, -1), V(1, 0, 0), W, H, 0, {}};
+  w.walls[3] = {"deck", V(0, W / 2, -H / 2), V(1, 0, 0), V(0, -1, 0), V(0, 0, -1), L, W, 0, {}, {}};
+  w.walls[4] = {"aft", V(0, -W / 2, H / 2), V(0, 1, 0), V(0, 0, -1), V(-1, 0, 0), W, H, 0, {}, {}};
+  w.walls[5] = {"forward", V(L, W / 2, H / 2), V(0, -1, 0), V(0, 0, -1), V(1, 0, 0), W, H, 0, {},
+                {}};
 
   SynthRng rng(mixSeed(seed, 0x5CE4E));
   for (int i = 0; i < 6; ++i) {
@@ -266,8 +279,10 @@ SynthWorld buildSynthWorld(uint64_t seed, const TextureFactory& textures) {
     f.panel_width = f.width / panels;
     for (int p = 0; p < panels; ++p) {
       const int tw = texW(f.panel_width), th = texW(f.height);
+      f.panel_regions.emplace_back();
       f.panel_textures.push_back(
-          w.addTexture(i < 4 ? textures.rackPanel(rng, tw, th) : textures.endWall(rng, tw, th)));
+          w.addTexture(i < 4 ? textures.rackPanel(rng, tw, th, &f.panel_regions.back())
+                             : textures.endWall(rng, tw, th)));
     }
   }
 
@@ -289,14 +304,36 @@ SynthWorld buildSynthWorld(uint64_t seed, const TextureFactory& textures) {
     make.mount(dock, 1, 1.3, 1.15);  // starboard wall near the forward end (x = 8.7)
     s.objects.push_back(std::move(dock));
   }
-  for (int wall = 0; wall < 4; ++wall)
+  // Handrails as in the JEM: around both hatches, on most rack seams (upright), and along the
+  // top and bottom of the racks.
+  for (int wall : {4, 5}) {
+    for (double side : {-1.0, 1.0}) {
+      SceneObject up = make.make(rng, "handrail");
+      ObjectFactory::turnUpright(up);
+      make.mount(up, wall, W / 2 + side * 0.64, H / 2);
+      s.objects.push_back(std::move(up));
+      SceneObject across = make.make(rng, "handrail");
+      make.mount(across, wall, W / 2, H / 2 + side * 0.62);
+      s.objects.push_back(std::move(across));
+    }
+  }
+  for (int wall = 0; wall < 4; ++wall) {
+    const WallFace& f = w.walls[wall];
+    for (int seam = 1; seam < 9; ++seam) {
+      if (!chance(rng, 0.7)) continue;
+      SceneObject o = make.make(rng, "handrail");
+      ObjectFactory::turnUpright(o);
+      const double v = uniform(rng, 0.55, f.height - 0.55);
+      if (make.placeNear(rng, o, s, wall, seam * f.panel_width, v, 0.02))
+        s.objects.push_back(std::move(o));
+    }
     for (int i = 0; i < 8; ++i)
-      add("handrail", wall, uniform(rng, 0.6, L - 0.6), i % 2 ? 0.22 : w.walls[wall].height - 0.22,
-          0.3);
-  for (int i = 0; i < 16; ++i)
+      add("handrail", wall, uniform(rng, 0.6, L - 0.6), i % 2 ? 0.22 : f.height - 0.22, 0.3);
+  }
+  for (int i = 0; i < 30; ++i)
     add("vent", std::array<int, 3>{0, 1, 3}[i % 3], uniform(rng, 0.5, L - 0.5),
         uniform(rng, 0.4, 1.7), 0.4);
-  for (int i = 0; i < 26; ++i)
+  for (int i = 0; i < 40; ++i)
     add("sign", i % 4, uniform(rng, 0.4, L - 0.4), uniform(rng, 0.3, 1.8), 0.4);
   add("sign", 4, 0.35, 0.35, 0.1);
   add("sign", 5, 1.75, 0.35, 0.1);

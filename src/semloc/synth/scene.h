@@ -31,6 +31,7 @@ struct SceneObject {
   int id = 0;         // > 0; stable across sessions (a moved object keeps its id)
   std::string name;   // e.g. "cargo_bag_3"
   std::string kind;   // handrail vent light hatch dock sign cargo_bag laptop cable stowage flag
+                      // rack_change (a changed rack-front region, flush with the wall)
   int class_id = -1;  // class in ClassSet::defaultIss(), -1 = unlabelled clutter
   bool movable = false;
   int wall = -1;                                               // wall index it is mounted on
@@ -57,6 +58,7 @@ struct WallFace {
   double width = 0, height = 0;        // metres along ex, ey
   double panel_width = 0;              // metres per panel
   std::vector<int> panel_textures;     // texture index per panel
+  std::vector<std::vector<PanelRegion>> panel_regions;  // changeable regions per panel
 };
 
 // The static world: module geometry, textures and the year-0 scene.
@@ -86,6 +88,8 @@ class ObjectFactory {
  public:
   ObjectFactory(SynthWorld& world, const TextureFactory& textures) : w_(world), t_(textures) {}
   SceneObject make(SynthRng& rng, const std::string& kind);
+  // Turns `o` by 90 degrees on its wall (a vertical handrail), before mounting it.
+  static void turnUpright(SceneObject& o);
   // Mounts `o` on `wall` with its footprint centred at (u, v).
   void mount(SceneObject& o, int wall, double u, double v) const;
   // Finds a free spot for `o` on `wall` near (u, v) within `radius` (m), avoiding the footprints

@@ -24,7 +24,8 @@ Lighting sessionLighting(SynthRng& rng, const SceneState& state, ChangeLevel lev
     std::vector<int> lights;
     for (const auto& o : state.objects)
       if (o.kind == "light") lights.push_back(o.id);
-    const int off = level == ChangeLevel::kHeavy ? 2 : (chance(rng, 0.5) ? 1 : 0);
+    // Lights fail or are switched off now and then; one at most, never all of one wall.
+    const int off = chance(rng, level == ChangeLevel::kHeavy ? 0.5 : 0.2) ? 1 : 0;
     for (int i = 0; i < off && !lights.empty(); ++i) {
       const int k = uniformInt(rng, 0, static_cast<int>(lights.size()) - 1);
       l.lights_off.push_back(lights[k]);
@@ -40,6 +41,13 @@ Lighting sessionLighting(SynthRng& rng, const SceneState& state, ChangeLevel lev
 std::set<int> Session::changedIds() const {
   std::set<int> ids;
   for (const auto& c : changes) ids.insert(c.id);
+  for (const auto& r : regions) ids.insert(r.id);
+  return ids;
+}
+
+std::set<int> Session::rackChangeIds() const {
+  std::set<int> ids;
+  for (const auto& r : regions) ids.insert(r.id);
   return ids;
 }
 
@@ -57,11 +65,14 @@ nlohmann::json Session::changesJson() const {
     if (c.after) j["pose"] = poseJson(*c.after);
     objs.push_back(j);
   }
+  nlohmann::json regs = nlohmann::json::array();
+  for (const auto& r : regions) regs.push_back(r.toJson());
   return {{"sequence", name},
           {"year", year},
           {"level", changeLevelName(level)},
           {"lighting", lighting.toJson()},
-          {"objects", objs}};
+          {"objects", objs},
+          {"regions", regs}};
 }
 
 Session makeMapSession(const SynthWorld& world, uint64_t /*seed*/) {
@@ -151,9 +162,11 @@ Session makeQuerySession(SynthWorld& world, const TextureFactory& textures,
     }
   };
   add_near("cargo_bag", heavy ? 0.8 : 1.0);
+  // The rack fronts: drawers, labels, cables, papers, tape, strapped stowage.
+  s.regions =
+      applyRackChanges(world, textures, path, RackChangeOptions::forLevel(level), s.state, rng);
   if (heavy) {
-    add_near("stowage", 0.9);
-    add_near("stowage", 1.1);
+    add_near("stowage", 1.0);
     // Elsewhere: a few more movables shuffled along their walls.
     std::vector<int> cands;
     for (const auto& o : s.state.objects)

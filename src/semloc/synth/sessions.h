@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "semloc/synth/rack_changes.h"
 #include "semloc/synth/renderer.h"
 #include "semloc/synth/scene.h"
 #include "semloc/synth/synth_options.h"
@@ -30,8 +31,10 @@ struct Session {
   SceneState state;
   Lighting lighting;
   std::vector<ObjectChange> changes;
+  std::vector<RegionChange> regions;  // changed rack-front regions (overlays, strapped stowage)
 
-  std::set<int> changedIds() const;
+  std::set<int> changedIds() const;     // objects and regions
+  std::set<int> rackChangeIds() const;  // regions only
   nlohmann::json changesJson() const;
 };
 

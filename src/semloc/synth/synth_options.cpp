@@ -89,7 +89,8 @@ nlohmann::json SynthOptions::toJson() const {
           {"rate_hz", rate_hz},
           {"motion_blur_samples", motion_blur_samples},
           {"exposure_s", exposure_s},
-          {"noise_sigma", noise_sigma}};
+          {"noise_sigma", noise_sigma},
+          {"changed_masks", changed_masks}};
 }
 
 uint64_t mixSeed(uint64_t seed, uint64_t a, uint64_t b, uint64_t c) {

@@ -10,7 +10,7 @@ namespace semloc {
 // Version of the synthetic scene generator. Bumped on every change to the defaults or to what a
 // given seed renders, so that results on "the default synthetic dataset" stay comparable
 // (docs/DATASET.md lists the history).
-constexpr int kSynthGeneratorVersion = 1;
+constexpr int kSynthGeneratorVersion = 2;
 
 // How much the scene of a query session differs from the year-0 mapping session.
 enum class ChangeLevel { kNone, kLight, kHeavy };
@@ -40,6 +40,7 @@ struct SynthOptions {
   double noise_sigma = 1.5;     // read noise (gray levels); shot noise adds to it
   int threads = 0;              // 0 = all cores; output does not depend on it
   int stats_frames = 8;         // realism statistics: frames sampled per sequence (0 = off)
+  bool changed_masks = false;   // write changed/ and changed_raw/ (changed-pixel ground truth)
   // Real ISS images for the wall textures (default: ../shared/data/iss-real as configured at
   // build time); empty or missing = procedural textures (a different dataset).
   std::string texture_dir = defaultSynthTextureDir();

@@ -124,7 +124,7 @@ cv::Mat TextureFactory::realPatch(SynthRng& rng, int w, int h) const {
   return crop;
 }
 
-void TextureFactory::drawLabel(SynthRng& rng, cv::Mat& img, cv::Point at, int px) const {
+cv::Rect TextureFactory::drawLabel(SynthRng& rng, cv::Mat& img, cv::Point at, int px) const {
   const std::string text = randomLabelText(rng);
   const double scale = px / 22.0;
   int base = 0;
@@ -138,6 +138,36 @@ void TextureFactory::drawLabel(SynthRng& rng, cv::Mat& img, cv::Point at, int px
   cv::rectangle(img, card, cv::Scalar(dark ? 200 : 60), 1, cv::LINE_AA);
   cv::putText(img, text, cv::Point(at.x + pad, at.y + pad + ts.height), cv::FONT_HERSHEY_SIMPLEX,
               scale, cv::Scalar(dark ? 230 : uniformInt(rng, 10, 50)), thick, cv::LINE_AA);
+  // Anti-aliased edges reach one texel beyond the card.
+  return (card + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, img.cols, img.rows);
+}
+
+void TextureFactory::addGrime(SynthRng& rng, cv::Mat& img, double strength) const {
+  cv::Mat small(std::max(2, img.rows / 24), std::max(2, img.cols / 24), CV_32F);
+  for (int y = 0; y < small.rows; ++y)
+    for (int x = 0; x < small.cols; ++x)
+      small.at<float>(y, x) = static_cast<float>(std::max(0.0, gaussian(rng, 1.0)) * strength);
+  cv::Mat up, f;
+  cv::resize(small, up, img.size(), 0, 0, cv::INTER_CUBIC);
+  img.convertTo(f, CV_32F);
+  f -= up;
+  f.convertTo(img, CV_8U);
+}
+
+void TextureFactory::drawScrews(SynthRng& rng, cv::Mat& img, int inset, int radius) const {
+  const int c = uniformInt(rng, 50, 110);
+  const cv::Point pts[] = {{inset, inset},
+                           {img.cols - 1 - inset, inset},
+                           {inset, img.rows - 1 - inset},
+                           {img.cols - 1 - inset, img.rows - 1 - inset}};
+  for (const cv::Point& p : pts) {
+    if (chance(rng, 0.1)) continue;  // a missing screw
+    cv::circle(img, p, radius, cv::Scalar(c), cv::FILLED, cv::LINE_AA);
+    const double a = uniform(rng, 0, M_PI);
+    const cv::Point d(static_cast<int>(radius * std::cos(a)),
+                      static_cast<int>(radius * std::sin(a)));
+    cv::line(img, p - d, p + d, cv::Scalar(std::min(255, c + 90)), 1, cv::LINE_AA);
+  }
 }
 
 void TextureFactory::drawRivets(SynthRng& rng, cv::Mat& img, const cv::Rect& r) const {
@@ -159,7 +189,7 @@ void TextureFactory::drawStripes(SynthRng& rng, cv::Mat& img, const cv::Rect& r)
           ((x + y) / (period / 2)) % 2 ? static_cast<uint8_t>(a) : static_cast<uint8_t>(b);
 }
 
-void TextureFactory::drawCable(SynthRng& rng, cv::Mat& img) const {
+cv::Rect TextureFactory::drawCable(SynthRng& rng, cv::Mat& img) const {
   const bool horizontal = chance(rng, 0.5);
   std::vector<cv::Point> pts;
   const int n = 5;
@@ -190,9 +220,16 @@ void TextureFactory::drawCable(SynthRng& rng, cv::Mat& img) const {
     cv::rectangle(img, m - cv::Point(thick, thick), m + cv::Point(thick, thick), cv::Scalar(200),
                   cv::FILLED, cv::LINE_AA);
   }
+  cv::Rect r = cv::boundingRect(pts);
+  r = cv::Rect(r.x - thick - 2, r.y - thick - 2, r.width + 2 * thick + 5, r.height + 2 * thick + 5);
+  return r & cv::Rect(0, 0, img.cols, img.rows);
 }
 
-cv::Mat TextureFactory::rackPanel(SynthRng& rng, int w, int h) const {
+cv::Mat TextureFactory::rackPanel(SynthRng& rng, int w, int h,
+                                  std::vector<PanelRegion>* regions) const {
+  std::vector<PanelRegion> local;
+  std::vector<PanelRegion>& reg = regions ? *regions : local;
+  reg.clear();
   const int frame_c = uniformInt(rng, 150, 200);
   cv::Mat img(h, w, CV_8U, cv::Scalar(frame_c));
   const int border = uniformInt(rng, 10, 18);
@@ -211,7 +248,9 @@ cv::Mat TextureFactory::rackPanel(SynthRng& rng, int w, int h) const {
                                          : inner.br().x - x);
       const cv::Rect cell(x + 3, y + 3, cw - 6, rh - 6);
       if (cell.width > 16 && cell.height > 16) {
-        if (chance(rng, 0.8)) {
+        const bool real = chance(rng, 0.8);
+        reg.push_back({real ? "sub_panel" : "drawer", cell, {}});
+        if (real) {
           realPatch(rng, cell.width, cell.height).copyTo(img(cell));
         } else {  // plain drawer with latches
           img(cell).setTo(cv::Scalar(uniformInt(rng, 120, 190)));
@@ -226,19 +265,30 @@ cv::Mat TextureFactory::rackPanel(SynthRng& rng, int w, int h) const {
         cv::rectangle(img, cell, cv::Scalar(35), 3, cv::LINE_AA);  // groove
         if (chance(rng, 0.4)) drawRivets(rng, img, cell);
         const int labels = uniformInt(rng, 0, 2);
-        for (int l = 0; l < labels; ++l)
-          drawLabel(rng, img,
-                    cv::Point(cell.x + uniformInt(rng, 10, std::max(11, cell.width - 140)),
-                              cell.y + uniformInt(rng, 10, std::max(11, cell.height - 40))),
-                    uniformInt(rng, 9, 16));
-        if (chance(rng, 0.08))
-          drawStripes(rng, img, cv::Rect(cell.x, cell.br().y - 24, cell.width, 18));
+        for (int l = 0; l < labels; ++l) {
+          const cv::Mat before = img.clone();
+          const cv::Rect r =
+              drawLabel(rng, img,
+                        cv::Point(cell.x + uniformInt(rng, 10, std::max(11, cell.width - 140)),
+                                  cell.y + uniformInt(rng, 10, std::max(11, cell.height - 40))),
+                        uniformInt(rng, 9, 16));
+          reg.push_back({"label", r, before(r).clone()});
+        }
+        if (chance(rng, 0.08)) {
+          const cv::Rect strip(cell.x, cell.br().y - 24, cell.width, 18);
+          drawStripes(rng, img, strip);
+          reg.push_back({"stripe", strip & cv::Rect(0, 0, w, h), {}});
+        }
       }
       x += cw;
     }
     y += rh;
   }
-  if (chance(rng, 0.5)) drawCable(rng, img);
+  if (chance(rng, 0.5)) {
+    const cv::Mat before = img.clone();
+    const cv::Rect r = drawCable(rng, img);
+    reg.push_back({"cable_run", r, before(r).clone()});
+  }
   return img;
 }
 
@@ -269,28 +319,87 @@ cv::Mat TextureFactory::plain(SynthRng& rng, int w, int h, int base, double nois
 }
 
 cv::Mat TextureFactory::handrail(SynthRng& rng) const {
-  // ISS handrails: painted bars with a few darker bands.
-  cv::Mat img = plain(rng, 256, 16, uniformInt(rng, 120, 160), 3);
-  // Painted bands and a small part-number label, as on the station's handrails.
-  for (int k = 0; k < 2; ++k) {
-    const int x = uniformInt(rng, 10, 230);
-    cv::rectangle(img, cv::Rect(x, 0, uniformInt(rng, 4, 12), 16),
-                  cv::Scalar(uniformInt(rng, 40, 80)), cv::FILLED);
+  // ISS handrails: painted bars (each its own shade) with one or two colour bands, a tape wrap
+  // on some, a part number and scuffs, so that two handrails differ, but plain in between.
+  cv::Mat img = plain(rng, 256, 16, uniformInt(rng, 110, 175), 3);
+  const int bands = uniformInt(rng, 1, 2);
+  for (int k = 0; k < bands; ++k) {
+    const int x = uniformInt(rng, 6, 240);
+    cv::rectangle(
+        img, cv::Rect(x, 0, uniformInt(rng, 4, 16), 16),
+        cv::Scalar(chance(rng, 0.5) ? uniformInt(rng, 30, 80) : uniformInt(rng, 200, 245)),
+        cv::FILLED);
   }
+  if (chance(rng, 0.4))  // tape wrap
+    cv::rectangle(img, cv::Rect(uniformInt(rng, 20, 200), 0, uniformInt(rng, 18, 50), 16),
+                  cv::Scalar(uniformInt(rng, 200, 240)), cv::FILLED);
+  if (chance(rng, 0.5)) {
+    std::string t(1, static_cast<char>('A' + uniformInt(rng, 0, 25)));
+    t += std::to_string(uniformInt(rng, 10, 999));
+    cv::putText(img, t, cv::Point(uniformInt(rng, 10, 190), 12), cv::FONT_HERSHEY_PLAIN, 0.8,
+                cv::Scalar(uniformInt(rng, 60, 90)), 1, cv::LINE_AA);
+  }
+  addGrime(rng, img, 8);
   return img;
 }
 
-cv::Mat TextureFactory::vent(SynthRng& rng) const {
-  cv::Mat img(100, 150, CV_8U, cv::Scalar(uniformInt(rng, 150, 180)));
-  cv::rectangle(img, cv::Rect(0, 0, 150, 100), cv::Scalar(90), 4);
-  for (int y = 14; y < 88; y += 8)
-    cv::rectangle(img, cv::Rect(14, y, 122, 4), cv::Scalar(105), cv::FILLED, cv::LINE_AA);
+cv::Mat TextureFactory::vent(SynthRng& rng, int w, int h) const {
+  // Vents of the JEM: a frame with screws, louvres or a perforated grille of varying pitch, a
+  // placard, grime along the slats.
+  const int base = uniformInt(rng, 135, 190);
+  cv::Mat img(h, w, CV_8U, cv::Scalar(base));
+  const int fw = uniformInt(rng, 8, 16);
+  cv::rectangle(img, cv::Rect(0, 0, w, h), cv::Scalar(uniformInt(rng, 70, 110)), 4);
+  const cv::Rect grille(fw, fw + (chance(rng, 0.4) ? 18 : 0), w - 2 * fw, 0);
+  const cv::Rect g(grille.x, grille.y, grille.width, h - fw - grille.y);
+  // Slats and holes at a pitch the nav cam resolves (>= 1.6 cm), at moderate contrast.
+  const int dark = std::max(20, base - uniformInt(rng, 35, 75));
+  if (chance(rng, 0.65)) {  // louvres
+    const int pitch = uniformInt(rng, 8, 16), slat = std::max(2, pitch / 2 - uniformInt(rng, 0, 1));
+    for (int y = g.y; y + slat < g.br().y; y += pitch)
+      cv::rectangle(img, cv::Rect(g.x, y, g.width, slat), cv::Scalar(dark), cv::FILLED,
+                    cv::LINE_AA);
+  } else {  // perforated grille
+    const int pitch = uniformInt(rng, 14, 22), r = std::max(2, pitch / 3);
+    const int off = chance(rng, 0.5) ? pitch / 2 : 0;
+    for (int y = g.y + pitch / 2, row = 0; y < g.br().y - r; y += pitch, ++row)
+      for (int x = g.x + pitch / 2 + (row % 2) * off; x < g.br().x - r; x += pitch)
+        cv::circle(img, cv::Point(x, y), r, cv::Scalar(dark), cv::FILLED, cv::LINE_AA);
+  }
+  cv::rectangle(img, g, cv::Scalar(uniformInt(rng, 60, 100)), 2, cv::LINE_AA);
+  drawScrews(rng, img, std::max(4, fw / 2), 3);
+  if (grille.y > fw || chance(rng, 0.5))
+    drawLabel(rng, img, cv::Point(uniformInt(rng, fw + 4, std::max(fw + 5, w / 2)), fw / 2 + 2),
+              uniformInt(rng, 8, 11));
+  addGrime(rng, img, uniform(rng, 4, 14));
   return img;
 }
 
-cv::Mat TextureFactory::lightPanel() const {
-  cv::Mat img(60, 240, CV_8U, cv::Scalar(250));
-  cv::rectangle(img, cv::Rect(0, 0, 240, 60), cv::Scalar(150), 6);
+cv::Mat TextureFactory::lightPanel(SynthRng& rng) const {
+  // A light panel: a frame (width and shade per instance), a diffuser whose brightness often
+  // saturates the camera, a prismatic grid or lamellae on some, a placard and screws on the frame.
+  const int w = 240, h = 60;
+  const int frame = uniformInt(rng, 5, 12);
+  cv::Mat img(h, w, CV_8U, cv::Scalar(uniformInt(rng, 120, 180)));
+  const cv::Rect diff(frame, frame, w - 2 * frame, h - 2 * frame);
+  const int bright = chance(rng, 0.6) ? 255 : uniformInt(rng, 205, 250);
+  img(diff).setTo(cv::Scalar(bright));
+  const int pattern = uniformInt(rng, 0, 2);
+  const int pc = std::max(0, bright - uniformInt(rng, 12, 40));
+  if (pattern == 1) {
+    const int pitch = uniformInt(rng, 10, 24);
+    for (int x = diff.x + pitch; x < diff.br().x; x += pitch)
+      cv::line(img, cv::Point(x, diff.y), cv::Point(x, diff.br().y - 1), cv::Scalar(pc), 1);
+  } else if (pattern == 2) {
+    const int pitch = uniformInt(rng, 6, 12);
+    for (int x = diff.x + pitch; x < diff.br().x; x += pitch)
+      cv::line(img, cv::Point(x, diff.y), cv::Point(x, diff.br().y - 1), cv::Scalar(pc), 1);
+    for (int y = diff.y + pitch; y < diff.br().y; y += pitch)
+      cv::line(img, cv::Point(diff.x, y), cv::Point(diff.br().x - 1, y), cv::Scalar(pc), 1);
+  }
+  cv::rectangle(img, diff, cv::Scalar(uniformInt(rng, 60, 110)), 2, cv::LINE_AA);
+  drawScrews(rng, img, frame / 2, std::max(1, frame / 3));
+  if (chance(rng, 0.5)) drawLabel(rng, img, cv::Point(uniformInt(rng, 20, 160), h - frame - 1), 6);
   return img;
 }
 
@@ -324,15 +433,38 @@ cv::Mat TextureFactory::dock(SynthRng& rng) const {
 }
 
 cv::Mat TextureFactory::sign(SynthRng& rng) const {
-  cv::Mat img(60, 125, CV_8U, cv::Scalar(chance(rng, 0.5) ? 230 : 200));
-  cv::rectangle(img, cv::Rect(0, 0, 125, 60), cv::Scalar(30), 3);
-  static const char* texts[] = {"JEM", "EXIT", "FIRE EXT", "PBA", "CAUTION", "NO STOW", "KIBO"};
+  // Placards: each with its own text, serial number, border and pictogram.
+  const int bg = chance(rng, 0.3) ? uniformInt(rng, 30, 70) : uniformInt(rng, 190, 240);
+  const int ink = bg < 128 ? uniformInt(rng, 200, 240) : uniformInt(rng, 10, 45);
+  cv::Mat img(60, 125, CV_8U, cv::Scalar(bg));
+  cv::rectangle(img, cv::Rect(0, 0, 125, 60), cv::Scalar(ink), uniformInt(rng, 1, 4));
+  static const char* texts[] = {"JEM",     "EXIT",  "FIRE EXT", "PBA",   "CAUTION",  "NO STOW",
+                                "KIBO",    "PFE",   "SMOKE",    "ECLSS", "HANDHOLD", "GROUND",
+                                "STOWAGE", "PANEL", "WARNING",  "AIR",   "DANGER",   "CREW"};
   const std::string t = texts[uniformInt(rng, 0, static_cast<int>(std::size(texts)) - 1)];
+  const bool icon = chance(rng, 0.5);
+  const int x0 = icon ? 34 : 8;
+  if (icon) {  // pictogram: triangle, circle or arrow
+    const int k = uniformInt(rng, 0, 2);
+    if (k == 0) {
+      const std::vector<cv::Point> tri = {{16, 8}, {4, 30}, {28, 30}};
+      cv::fillPoly(img, std::vector<std::vector<cv::Point>>{tri}, cv::Scalar(ink), cv::LINE_AA);
+    } else if (k == 1) {
+      cv::circle(img, cv::Point(16, 20), 11, cv::Scalar(ink), 3, cv::LINE_AA);
+    } else {
+      cv::arrowedLine(img, cv::Point(4, 20), cv::Point(28, 20), cv::Scalar(ink), 3, cv::LINE_AA, 0,
+                      0.4);
+    }
+  }
   int base = 0;
   const cv::Size ts = cv::getTextSize(t, cv::FONT_HERSHEY_DUPLEX, 0.9, 2, &base);
-  const double s = std::min(0.9, 0.9 * 105.0 / ts.width);
-  cv::putText(img, t, cv::Point(10, 40), cv::FONT_HERSHEY_DUPLEX, s, cv::Scalar(20), 2,
+  const double s = std::min(0.9, 0.9 * (117.0 - x0) / ts.width);
+  cv::putText(img, t, cv::Point(x0, 30), cv::FONT_HERSHEY_DUPLEX, s, cv::Scalar(ink), 2,
               cv::LINE_AA);
+  std::string serial(1, static_cast<char>('A' + uniformInt(rng, 0, 25)));
+  serial += std::to_string(uniformInt(rng, 100, 99999));
+  cv::putText(img, serial, cv::Point(uniformInt(rng, 6, 40), 50), cv::FONT_HERSHEY_PLAIN, 0.9,
+              cv::Scalar(ink), 1, cv::LINE_AA);
   return img;
 }
 

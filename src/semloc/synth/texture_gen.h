@@ -8,6 +8,15 @@
 
 namespace semloc {
 
+// A region of a rack panel texture (texel rectangle) that a later session may change: a drawer or
+// sub-panel cell, a label card, a hazard stripe strip or the panel's cable run.
+struct PanelRegion {
+  std::string kind;  // drawer (plain, latches) | sub_panel (real-image content) | label | stripe
+                     // | cable_run
+  cv::Rect rect;     // texels of the panel texture
+  cv::Mat under;     // labels and cable runs: the texels under them before they were drawn
+};
+
 // Small helpers on a seeded generator (every random choice of the generator goes through one).
 using SynthRng = std::mt19937_64;
 double uniform(SynthRng& rng, double a, double b);
@@ -28,12 +37,15 @@ class TextureFactory {
   const std::vector<std::string>& realImageNames() const { return real_names_; }
   const std::vector<cv::Mat>& realImages() const { return real_; }
 
-  cv::Mat rackPanel(SynthRng& rng, int w, int h) const;
+  // A rack front; `regions` (optional) receives its changeable regions.
+  cv::Mat rackPanel(SynthRng& rng, int w, int h, std::vector<PanelRegion>* regions = nullptr) const;
   cv::Mat endWall(SynthRng& rng, int w, int h) const;
-  cv::Mat handrail(SynthRng& rng) const;
+  cv::Mat handrail(SynthRng& rng) const;  // 256 x 16: tape, colour bands, markings
   cv::Mat plain(SynthRng& rng, int w, int h, int base, double noise) const;
-  cv::Mat vent(SynthRng& rng) const;
-  cv::Mat lightPanel() const;
+  // Per-instance appearance: w x h texels (louvre pitch, grille or louvres, screws, label, grime).
+  cv::Mat vent(SynthRng& rng, int w, int h) const;
+  // Light panel: frame, diffuser pattern, label, per-instance brightness (often saturated).
+  cv::Mat lightPanel(SynthRng& rng) const;
   cv::Mat hatch(SynthRng& rng) const;
   cv::Mat dock(SynthRng& rng) const;
   cv::Mat sign(SynthRng& rng) const;
@@ -47,12 +59,17 @@ class TextureFactory {
   // A crop of a real image (or a procedural patch), flipped/scaled/contrast-jittered, w x h.
   cv::Mat realPatch(SynthRng& rng, int w, int h) const;
   // Draws a label (light card, random text) with its top-left at `at`, text height ~`px`.
-  void drawLabel(SynthRng& rng, cv::Mat& img, cv::Point at, int px) const;
+  // Returns the card's rectangle.
+  cv::Rect drawLabel(SynthRng& rng, cv::Mat& img, cv::Point at, int px) const;
+  // A re-routed cable across `img` (clamps included); returns its bounding rectangle.
+  cv::Rect drawCable(SynthRng& rng, cv::Mat& img) const;
+  // Grime: faint low-frequency blotches, in place.
+  void addGrime(SynthRng& rng, cv::Mat& img, double strength) const;
 
  private:
   cv::Mat proceduralPatch(SynthRng& rng, int w, int h) const;
   void drawRivets(SynthRng& rng, cv::Mat& img, const cv::Rect& r) const;
-  void drawCable(SynthRng& rng, cv::Mat& img) const;
+  void drawScrews(SynthRng& rng, cv::Mat& img, int inset, int radius) const;
   void drawStripes(SynthRng& rng, cv::Mat& img, const cv::Rect& r) const;
 
   std::vector<cv::Mat> real_;
