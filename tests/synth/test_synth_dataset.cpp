@@ -197,9 +197,10 @@ TEST(SynthChanges, ChangedPixelGroundTruthIsExact) {
                 near_changed = changed.count(a.ids_gray.at<uint16_t>(yy, xx)) ||
                                changed.count(b.ids_gray.at<uint16_t>(yy, xx));
               }
-            if (!near_changed)
+            if (!near_changed) {
               ASSERT_EQ(d, 0) << q.name << " frame " << f << ": unlisted pixel (" << x << ", " << y
                               << ") differs";
+            }
           } else if (changed.count(ia)) {
             diff[ia].first += d;
             ++diff[ia].second;

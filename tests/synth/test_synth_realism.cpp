@@ -1,6 +1,7 @@
-// Realism statistics on the default scene (reduced frame counts): features mostly on walls, a
-// share inside static-class boxes, changed objects prominent in heavy queries, and a moved object
-// that matches the map consistently at its old place.
+// Realism statistics on the default scene (reduced frame counts): a share of the features on the
+// rack fronts and inside static-class boxes, static boxes covering part of the image, changed
+// rack fronts and objects prominent in heavy queries, and a moved object that matches the map
+// consistently at its old place; static instances that do not all look alike.
 #include <gtest/gtest.h>
 
 #include "semloc/features/extractor.h"
@@ -25,11 +26,17 @@ TEST(SynthRealism, DefaultSceneStatistics) {
   SCOPED_TRACE(st.toText());
   EXPECT_EQ(st.frames, 2 * 9);
   EXPECT_GT(st.features_per_frame, 300);
-  EXPECT_GT(st.wall_share, 0.4);
+  // Version 2 puts more, and more textured, static objects on the walls: the rack fronts carry
+  // about 30 % of the features (52-59 % in version 1).
+  EXPECT_GT(st.wall_share, 0.2);
   EXPECT_GE(st.static_box_share, 0.15);
   EXPECT_LE(st.static_box_share, 0.45);
+  EXPECT_GE(st.static_area_share, 0.08);
   EXPECT_GT(st.heavy_frames, 0);
   EXPECT_GE(st.changed_share_heavy, 0.15);
+  EXPECT_EQ(st.query_level, "heavy");
+  EXPECT_GE(st.changed_rack_share, 0.1);  // the rack fronts change
+  EXPECT_GT(st.kind_features_per_mpix.count("rack_change"), 0u);
   EXPECT_GE(st.moved_object_inliers, 20);
 }
 
