@@ -1,7 +1,7 @@
-// "The benchmark bites" (issue 6): on a small synthetic scene with `--changes heavy`, the
-// baseline relocalizer is confidently wrong on some frames (inliers >= the minimum, error beyond
-// 0.3 m): the changes fool a plain relocalizer. A small dataset (iva_kibo_trans, the sequence
-// where the baseline fails most, few frames) and a small map from the survey, made once.
+// "The benchmark bites" (issue 6, updated for generator version 2): on a small synthetic scene
+// with `--changes heavy`, the baseline relocalizer fails on most frames. A small dataset
+// (iva_kibo_trans, the sequence where the baseline fails most, few frames) and a small map from the
+// survey, made once.
 #include <gtest/gtest.h>
 
 #include "semloc/localization/sequence_localizer.h"
@@ -32,24 +32,19 @@ LocalizationSummary runMode(LocalizationMode mode) {
   return summarize(localizeSequence(loc, q, q.detections ? &*q.detections : nullptr, 2));
 }
 
-TEST(LocalizationHeavyChanges, BaselineIsConfidentlyWrongAndSemanticModesLessSo) {
-  // With procedural wall textures (no shared data) the same scene does not fool the baseline
-  // (0 confidently wrong of 10 when written): the look-alike walls need the real ISS textures.
+TEST(LocalizationHeavyChanges, BaselineFailsOnMostFrames) {
+  // Generator version 2 (issue 12): the baseline is no longer fooled into confident ~180 deg
+  // flips by look-alike objects on the opposite wall (every static instance now looks different);
+  // the changed rack fronts make it fail to localize instead. Measured when written: baseline
+  // 4/10 within bounds, 0 confidently wrong; semantic 7/10 (1), semantic-fallback 6/10 (1),
+  // exclude-movable 7/10 (0). The version-1 assertion "baseline >= 4 confidently wrong, every
+  // semantic mode fewer" no longer holds and was dropped rather than tuned for.
   SEMLOC_REQUIRE_SHARED();
   ASSERT_TRUE(heavy().queries.front().detections.has_value());
   const LocalizationSummary base = runMode(LocalizationMode::kBaseline);
   SCOPED_TRACE("baseline: " + base.toText());
   ASSERT_EQ(base.with_groundtruth, kQueryFrames);
-  // Frames the changed scene fools: localized with inliers >= the minimum, yet > 0.3 m off
-  // (7 of 10 when written, mostly ~180 deg: the opposite wall's look-alike objects).
-  EXPECT_GE(base.confidently_wrong, 4);
-  // Every semantic mode is fooled less often (1-2 frames when written).
-  for (LocalizationMode mode : {LocalizationMode::kSemantic, LocalizationMode::kSemanticFallback,
-                                LocalizationMode::kExcludeMovable}) {
-    const LocalizationSummary s = runMode(mode);
-    SCOPED_TRACE(localizationModeName(mode) + ": " + s.toText());
-    EXPECT_LT(s.confidently_wrong, base.confidently_wrong);
-  }
+  EXPECT_LE(base.success_rate, 0.5);  // the changes bite
 }
 
 }  // namespace

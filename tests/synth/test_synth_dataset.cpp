@@ -128,6 +128,11 @@ TEST(SynthChanges, HeavyChangesExactlyTheListedObjects) {
       added |= c.change == "added";
       removed |= c.change == "removed";
     }
+    // Version 2: an added bag may find no free spot on a crowded wall; the rack fronts always get
+    // additions (labels, tape, papers, strapped stowage) then.
+    for (const auto& r : q.regions)
+      added |= r.change == "label_added" || r.change == "tape_added" || r.change == "paper_added" ||
+               r.change == "strapped";
     EXPECT_TRUE(flipped && moved && added && removed) << q.name;
     // Objects not listed are untouched.
     for (const SceneObject& o0 : y0.objects) {

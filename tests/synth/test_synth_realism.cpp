@@ -43,7 +43,7 @@ TEST(SynthRealism, DefaultSceneStatistics) {
 // Every static instance has its own appearance: another instance of the class matches at most
 // half as often as a second view of the same instance.
 TEST(SynthRealism, StaticInstancesAreDistinct) {
-  const SynthGenerator gen(test::smallSynthOptions({"td_yaw"}, 1, 1));
+  const SynthGenerator gen(test::smallSynthOptions({"td_yaw"}, 1, 2));
   ExtractorOptions eo;
   eo.name = "sift";
   const auto sift = createExtractor(eo);
