@@ -90,7 +90,8 @@ nlohmann::json SynthOptions::toJson() const {
                       {"rate_hz", rate_hz},
                       {"motion_blur_samples", motion_blur_samples},
                       {"exposure_s", exposure_s},
-                      {"noise_sigma", noise_sigma}};
+                      {"noise_sigma", noise_sigma},
+                      {"changed_masks", changed_masks}};
   // Only when not the default, so that the default dataset's settings stay as they were.
   if (!texture_dir.empty()) j["textures"] = texture_dir;
   return j;
