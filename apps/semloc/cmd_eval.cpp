@@ -35,8 +35,9 @@ struct EvalArgs {
 };
 
 void runOne(const EvalArgs& a) {
-  const auto ev =
-      evaluateTrajectory(readTrajectory(a.estimate), readTrajectory(a.groundtruth), a.trajectory);
+  const Trajectory groundtruth = readTrajectory(a.groundtruth);
+  if (groundtruth.empty()) throw InputError(a.groundtruth + ": no poses (empty ground truth)");
+  const auto ev = evaluateTrajectory(readTrajectory(a.estimate), groundtruth, a.trajectory);
   std::cout << ev.toText();
   if (!a.out.empty()) {
     const std::filesystem::path out = a.out;

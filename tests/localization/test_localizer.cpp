@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
+#include <thread>
 
 #include "semloc/io/dataset.h"
 #include "semloc/io/image.h"
@@ -21,6 +23,7 @@
 #include "semloc/map/sparse_map.h"
 #include "semloc/synth/generator.h"
 #include "semloc/util/error.h"
+#include "semloc/util/random.h"
 #include "support/cli.h"
 #include "support/survey_near.h"
 #include "support/test_paths.h"
@@ -253,6 +256,47 @@ TEST(Localization, CliWritesTrajectoryAndFrames) {
              (f.dir / "td_yaw").string() + " --out " + out.string());
   EXPECT_EQ(missing.code, 2) << missing.output;
   EXPECT_NE(missing.output.find("none.map"), std::string::npos) << missing.output;
+}
+
+// One Localizer shared by eight threads (std::thread, not the sequence localizer's pool) over
+// 36 queries (each frame with three seeds): every result is the one-thread result, pose to the
+// last bit. Also run under TSan (scripts/dev sanitize).
+TEST(LocalizerConcurrency, EightThreadsShareOneLocalizerWithOneThreadsResults) {
+  const auto& f = fixture();
+  LocalizerOptions o;
+  o.mode = LocalizationMode::kSemanticFallback;
+  const Localizer loc(f.map, o);
+  std::vector<cv::Mat> images;
+  for (const auto& q : f.query.frames) images.push_back(loadGray(q.image));
+  const int queries = 3 * static_cast<int>(images.size());
+  auto query = [&](int i) {
+    const SequenceFrame& q = f.query.frames[i % images.size()];
+    return loc.localize(images[i % images.size()], f.detections->find(q.key),
+                        uint64_t{17} + static_cast<uint64_t>(i / images.size()));
+  };
+  std::vector<LocalizationResult> one(queries), eight(queries);
+  for (int i = 0; i < queries; ++i) one[i] = query(i);
+  std::atomic<int> next{0};
+  std::vector<std::thread> pool;
+  for (int t = 0; t < 8; ++t)
+    pool.emplace_back([&] {
+      for (int i; (i = next.fetch_add(1)) < queries;) eight[i] = query(i);
+    });
+  for (auto& t : pool) t.join();
+  int successes = 0;
+  for (int i = 0; i < queries; ++i) {
+    SCOPED_TRACE("query " + std::to_string(i));
+    successes += one[i].success;
+    EXPECT_EQ(one[i].success, eight[i].success);
+    EXPECT_EQ(one[i].keypoints, eight[i].keypoints);
+    EXPECT_EQ(one[i].candidates, eight[i].candidates);
+    EXPECT_EQ(one[i].matches, eight[i].matches);
+    EXPECT_EQ(one[i].inliers, eight[i].inliers);
+    EXPECT_EQ(one[i].match_set, eight[i].match_set);
+    EXPECT_EQ(one[i].rms_px, eight[i].rms_px);
+    EXPECT_TRUE(one[i].T_world_cam.matrix() == eight[i].T_world_cam.matrix());
+  }
+  EXPECT_GE(successes, queries * 3 / 4);  // the comparison is between real localizations
 }
 
 }  // namespace

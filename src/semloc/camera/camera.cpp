@@ -10,6 +10,7 @@
 
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
+#include "semloc/util/json_number.h"
 
 namespace semloc {
 
@@ -180,12 +181,19 @@ nlohmann::json cameraToJson(const Camera& c) {
   return j;
 }
 
+namespace {
+
+// The widest image side a camera file may give (the image itself is limited to 64 Mpx).
+constexpr int kMaxCameraSide = 1 << 16;
+
+}  // namespace
+
 Camera cameraFromJson(const nlohmann::json& j, const std::string& source) {
   Camera c;
   try {
     c.model = cameraModelFromName(j.at("model").get<std::string>());
-    c.width = j.at("width").get<int>();
-    c.height = j.at("height").get<int>();
+    c.width = jsonInt(j.at("width"), "width", 1, kMaxCameraSide);
+    c.height = jsonInt(j.at("height"), "height", 1, kMaxCameraSide);
     c.fx = j.at("fx").get<double>();
     c.fy = j.at("fy").get<double>();
     c.cx = j.at("cx").get<double>();

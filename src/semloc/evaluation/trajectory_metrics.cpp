@@ -92,6 +92,7 @@ Eigen::Matrix4d alignment(const Trajectory& estimate, const Trajectory& groundtr
   std::vector<size_t> pairs;
   for (size_t g = 0; g < groundtruth.size(); ++g)
     if (match[g] >= 0) pairs.push_back(g);
+  if (pairs.empty()) return Eigen::Matrix4d::Identity();  // nothing localized: nothing to align
   if (pairs.size() < 3)
     throw InputError("evaluation: alignment needs at least 3 associated frames");
   Eigen::Matrix3Xd src(3, pairs.size()), dst(3, pairs.size());
@@ -179,6 +180,13 @@ std::string TrajectoryEvaluation::toText() const {
   o << std::fixed << std::setprecision(4);
   o << "frames: ground truth " << groundtruth_frames << ", estimated " << estimated_frames
     << ", associated " << associated << ", missing " << missing << "\n";
+  if (associated == 0) {
+    o << (estimated_frames == 0 ? "nothing was localized: the estimate has no poses\n"
+                                : "nothing was localized: no estimated pose lies at a ground-truth "
+                                  "time\n");
+    o << "success rate: 0 of " << groundtruth_frames << " frames\n";
+    return o.str();
+  }
   o << "          max       median    rmse      mean      std       min\n";
   for (const auto& [name, s] :
        {std::pair<const char*, const ErrorStats&>{"APE m  ", ape_m}, {"ARE deg", are_deg}}) {

@@ -7,6 +7,7 @@
 #include "semloc/features/surf/dynamic_threshold.h"
 #include "semloc/features/surf/surf_extractor.h"
 #include "semloc/util/error.h"
+#include "semloc/util/json_number.h"
 
 namespace semloc {
 
@@ -79,12 +80,12 @@ nlohmann::json ExtractorOptions::toJson() const {
 ExtractorOptions ExtractorOptions::fromJson(const nlohmann::json& j) {
   ExtractorOptions o;
   o.name = j.value("name", o.name);
-  o.max_features = j.value("max_features", o.max_features);
+  o.max_features = jsonIntOr(j, "max_features", o.max_features, "max_features");
   o.threshold = j.value("threshold", o.threshold);
   o.upright = j.value("upright", o.upright);
   o.extended = j.value("extended", o.extended);
-  o.dynamic_min = j.value("dynamic_min", o.dynamic_min);
-  o.dynamic_max = j.value("dynamic_max", o.dynamic_max);
+  o.dynamic_min = jsonIntOr(j, "dynamic_min", o.dynamic_min, "dynamic_min");
+  o.dynamic_max = jsonIntOr(j, "dynamic_max", o.dynamic_max, "dynamic_max");
   o.Check();
   return o;
 }

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "semloc/io/calibration.h"
+#include "semloc/io/completion.h"
 #include "semloc/io/image.h"
 #include "semloc/util/error.h"
 
@@ -18,6 +19,7 @@ SequenceData readSequence(const fs::path& dir, const SequenceReadOptions& opt) {
       dir.filename().empty() ? dir.parent_path().filename().string() : dir.filename().string();
   const fs::path list = dir / "gray.txt";
   std::error_code ec;
+  requireCompleteDataset(fs::absolute(dir, ec).parent_path());
   if (!fs::exists(list, ec)) throw InputError(list.string() + ": missing (not a sequence folder)");
   std::map<int64_t, Rigid3> gt;
   if (fs::exists(dir / "groundtruth.txt", ec)) {
@@ -55,6 +57,7 @@ std::vector<fs::path> listSequences(const fs::path& dataset_dir) {
   std::vector<fs::path> out;
   std::error_code ec;
   if (!fs::is_directory(dataset_dir, ec)) throw InputError(dataset_dir.string() + ": not a folder");
+  requireCompleteDataset(dataset_dir);
   for (const auto& e : fs::directory_iterator(dataset_dir, ec))
     if (e.is_directory() && fs::exists(e.path() / "gray.txt")) out.push_back(e.path());
   std::sort(out.begin(), out.end());

@@ -1,11 +1,18 @@
 #include "semloc/io/hugin_pto.h"
 
+#include <cmath>
 #include <sstream>
 
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
 
 namespace semloc {
+
+namespace {
+
+constexpr double kMaxImageIndex = 1e6;  // control point image numbers ("n", "N")
+
+}  // namespace
 
 HuginProject readHuginProject(const std::filesystem::path& path) {
   std::istringstream in(readFile(path));
@@ -33,9 +40,12 @@ HuginProject readHuginProject(const std::filesystem::path& path) {
         try {
           v = std::stod(tok.substr(1));
         } catch (const std::exception&) {
+          v = NAN;
+        }
+        const bool index = key == 'n' || key == 'N';
+        if (!std::isfinite(v) || (index && (v < 0 || v > kMaxImageIndex || v != std::floor(v))))
           throw InputError(path.string() + ":" + std::to_string(number) +
                            ": bad control point field '" + tok + "'");
-        }
         switch (key) {
           case 'n':
             cp.image0 = static_cast<int>(v);

@@ -69,6 +69,8 @@ Rigid3 parsePose(const std::vector<std::string>& w, size_t first) {
 int64_t parseTimestamp(const std::string& token) {
   if (token.find_first_of(".eE") != std::string::npos) {
     const double s = parseDouble(token);
+    if (std::abs(s) >= 9.2e9)  // int64 nanoseconds reach 9.22e9 s
+      throw InputError("timestamp out of range: '" + token + "'");
     return static_cast<int64_t>(std::llround(s * 1e9));
   }
   size_t pos = 0;

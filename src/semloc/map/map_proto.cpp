@@ -5,10 +5,15 @@
 #include <utility>
 
 #include "semloc/util/error.h"
+#include "semloc/util/json_number.h"
 
 namespace semloc {
 
 namespace {
+
+// The most landmarks a map may hold (docs/ARCHITECTURE.md, "Limits"; the full demo map has
+// well under 1e5); the file itself is at most 1 GiB (readFile).
+constexpr size_t kMaxMapLandmarks = 10'000'000;
 
 [[noreturn]] void fail(const std::string& source, const std::string& what) {
   throw InputError(source + ": " + what);
@@ -147,12 +152,12 @@ ExtractorOptions extractorFromJson(const std::string& text, const std::string& s
       if (!j.is_object() || !j.contains("name") || !j["name"].is_string()) throw;
       ExtractorOptions x;
       x.name = j["name"].get<std::string>();
-      x.max_features = j.value("max_features", 0);
+      x.max_features = jsonIntOr(j, "max_features", 0, "max_features");
       x.threshold = j.value("threshold", -1.0);
       x.upright = j.value("upright", false);
       x.extended = j.value("extended", false);
-      x.dynamic_min = j.value("dynamic_min", 0);
-      x.dynamic_max = j.value("dynamic_max", 0);
+      x.dynamic_min = jsonIntOr(j, "dynamic_min", 0, "dynamic_min");
+      x.dynamic_max = jsonIntOr(j, "dynamic_max", 0, "dynamic_max");
       return x;
     } catch (const std::exception&) {
       fail(source, std::string("bad extractor settings: ") + e.what());
@@ -357,6 +362,9 @@ SparseMap fromProto(const proto::MapData& p, const std::string& source) {
   for (int fi = 0; fi < p.frames_size(); ++fi)
     m.frames.push_back(frameFromProto(p.frames(fi), m.binaryDescriptors(), bytes,
                                       source + ": frame " + std::to_string(fi)));
+  if (static_cast<size_t>(p.landmarks_size()) > kMaxMapLandmarks)
+    fail(source, std::to_string(p.landmarks_size()) + " landmarks, more than the " +
+                     std::to_string(kMaxMapLandmarks) + " semloc loads");
   m.landmarks.reserve(p.landmarks_size());
   for (int li = 0; li < p.landmarks_size(); ++li)
     m.landmarks.push_back(landmarkFromProto(p.landmarks(li), li, source));

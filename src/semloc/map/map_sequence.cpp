@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "semloc/io/calibration.h"
+#include "semloc/io/completion.h"
 #include "semloc/io/image.h"
 #include "semloc/io/pose_lookup.h"
 #include "semloc/io/trajectory.h"
@@ -68,7 +69,19 @@ std::vector<SequenceImage> listedImages(const fs::path& list_file) {
   return out;
 }
 
+// A folder of a synthetic dataset (or a list or image folder inside one) must be complete.
+void requireComplete(const SequenceSource& src) {
+  std::error_code ec;
+  for (const fs::path& p : {src.dir, src.images.value_or(fs::path())}) {
+    if (p.empty()) continue;
+    const fs::path a = fs::absolute(p, ec);
+    requireCompleteDataset(a.parent_path());
+    requireCompleteDataset(a.parent_path().parent_path());
+  }
+}
+
 std::vector<SequenceImage> sequenceImages(const SequenceSource& src) {
+  requireComplete(src);
   if (src.images)
     return fs::is_directory(*src.images) ? folderImages(*src.images) : listedImages(*src.images);
   const fs::path list_file = src.dir / "gray.txt";

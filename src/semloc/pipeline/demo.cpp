@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 
+#include "semloc/io/completion.h"
 #include "semloc/io/dataset.h"
 #include "semloc/localization/sequence_localizer.h"
 #include "semloc/map/map_file.h"
@@ -110,7 +111,7 @@ namespace {
 // Stage 1: the synthetic dataset.
 void makeDataset(const DemoOptions& o, const fs::path& dir, const DemoProgress& progress) {
   const SynthOptions so = o.synthOptions();
-  if (o.reuse) {
+  if (o.reuse && isComplete(dir)) {  // a dataset without its marker is rewritten
     auto scene = readJsonIfPresent(dir / "scene.json");
     nlohmann::json want = so.toJson();
     want.erase("threads");  // the output does not depend on it
@@ -242,6 +243,7 @@ DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
   res.modes = o.modes;
   const fs::path dataset = o.out / "dataset", maps = o.out / "maps", runs = o.out / "runs";
   fs::create_directories(maps);
+  clearCompletion(o.out);  // written last: a folder without it is a run that did not finish
 
   Stopwatch stage;
   makeDataset(o, dataset, progress);
@@ -285,6 +287,7 @@ DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
   j["options"] = o.toJson();
   j["command_line"] = o.command_line;
   writeFileAtomic(o.out / "demo.json", j.dump(2) + "\n");
+  markComplete(o.out, {{"written_by", "semloc demo"}, {"options", o.toJson()}});
   return res;
 }
 

@@ -5,6 +5,7 @@
 
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
+#include "semloc/util/json_number.h"
 
 namespace semloc {
 
@@ -78,10 +79,12 @@ ClassSet ClassSet::fromJson(const nlohmann::json& j_in, const std::string& sourc
         c.id = next_id;
       } else {
         c.name = e.at("name").get<std::string>();
-        c.id = e.contains("id") ? e.at("id").get<int>() : next_id;
+        c.id = e.contains("id") ? jsonInt(e.at("id"), "id", 0, kMaxClassId) : next_id;
         c.is_static = e.value("static", false);
       }
     } catch (const nlohmann::json::exception& ex) {
+      throw InputError(source + ": class entry " + std::to_string(i) + ": " + ex.what());
+    } catch (const InputError& ex) {
       throw InputError(source + ": class entry " + std::to_string(i) + ": " + ex.what());
     }
     next_id = c.id + 1;

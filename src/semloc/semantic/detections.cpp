@@ -8,6 +8,15 @@
 
 namespace semloc {
 
+namespace {
+
+// Box coordinates beyond these are refused (they would not fit a float box, and no image is
+// that large): pixels in detections JSON, normalised units in YOLO labels.
+constexpr double kMaxBoxCoordinate = 1e7;
+constexpr double kMaxYoloCoordinate = 100;
+
+}  // namespace
+
 const std::vector<Detection>& DetectionSet::find(const std::string& key) const {
   static const std::vector<Detection> kEmpty;
   auto it = images.find(key);
@@ -69,8 +78,12 @@ DetectionSet loadDetections(const std::filesystem::path& path, const ClassSet* c
       const SemanticClass* c = out.classes.findByName(name);
       if (!c) throw InputError(where + ": unknown class '" + name + "'");
       if (box.size() != 4) throw InputError(where + ": box needs 4 numbers [x0,y0,x1,y1]");
-      for (double v : box)
+      for (double v : box) {
         if (!std::isfinite(v)) throw InputError(where + ": box has a non-finite number");
+        if (std::abs(v) > kMaxBoxCoordinate)
+          throw InputError(where + ": box coordinate " + std::to_string(v) +
+                           " beyond +-1e7 pixels");
+      }
       if (!std::isfinite(score) || score < 0 || score > 1)
         throw InputError(where + ": score must be in [0, 1]");
       if (box[2] <= box[0] || box[3] <= box[1])
@@ -149,10 +162,17 @@ std::vector<Detection> readYoloLabels(const std::filesystem::path& path, cv::Siz
       throw InputError(where + ": expected 'class cx cy w h [score]'");
     for (double x : v)
       if (!std::isfinite(x)) throw InputError(where + ": non-finite number");
-    const int id = static_cast<int>(v[0]);
-    if (id != v[0] || !classes.findById(id))
+    if (v[0] < 0 || v[0] > kMaxClassId || v[0] != std::floor(v[0]) ||
+        !classes.findById(static_cast<int>(v[0])))
       throw InputError(where + ": unknown class id " + std::to_string(v[0]));
+    const int id = static_cast<int>(v[0]);
+    for (int k = 1; k <= 4; ++k)
+      if (std::abs(v[k]) > kMaxYoloCoordinate)
+        throw InputError(where + ": box coordinate " + std::to_string(v[k]) +
+                         " far outside the image (normalised coordinates lie in [0, 1])");
     if (v[3] <= 0 || v[4] <= 0) throw InputError(where + ": empty box");
+    if (v.size() == 6 && (v[5] < 0 || v[5] > 1))
+      throw InputError(where + ": score must be in [0, 1]");
     Detection d;
     d.class_id = id;
     d.score = v.size() == 6 ? static_cast<float>(v[5]) : 1.0f;

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "semloc/features/extractor.h"
+#include "semloc/io/completion.h"
 #include "semloc/io/trajectory.h"
 #include "semloc/semantic/labels.h"
 #include "semloc/util/atomic_file.h"
@@ -231,6 +232,7 @@ SynthSummary SynthGenerator::write(const fs::path& out,
                                    const std::function<void(size_t, size_t)>& progress) const {
   const Stopwatch timer;
   fs::create_directories(out);
+  clearCompletion(out);
   struct Job {
     size_t session;
     int frame;
@@ -455,6 +457,9 @@ SynthSummary SynthGenerator::write(const fs::path& out,
   }
   summary.render_seconds = render_seconds;
   summary.total_seconds = timer.seconds();
+  nlohmann::json settings = opt_.toJson();
+  settings.erase("threads");  // the files do not depend on it
+  markComplete(out, {{"written_by", "semloc synth"}, {"settings", settings}});
   return summary;
 }
 

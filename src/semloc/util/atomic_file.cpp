@@ -12,6 +12,14 @@ namespace semloc {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// The largest file semloc reads (1 GiB): maps, detections, trajectories, images, calibration
+// (docs/ARCHITECTURE.md, "Limits"). A larger file is refused before anything is allocated.
+constexpr std::uintmax_t kMaxInputFileBytes = std::uintmax_t{1} << 30;
+
+}  // namespace
+
 void writeFileAtomic(const fs::path& path, std::string_view content) {
   std::error_code ec;
   if (path.has_parent_path()) {
@@ -59,6 +67,11 @@ std::string readFile(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path.string() + ": no such file");
   if (fs::is_directory(path, ec)) throw InputError(path.string() + ": is a folder, not a file");
+  const std::uintmax_t bytes = fs::file_size(path, ec);
+  if (!ec && bytes > kMaxInputFileBytes)
+    throw InputError(path.string() + ": " + std::to_string(bytes) +
+                     " bytes, more than the largest file semloc reads (" +
+                     std::to_string(kMaxInputFileBytes) + " bytes, 1 GiB)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open for reading");
   std::ostringstream ss;

@@ -1,0 +1,37 @@
+// Fuzz target: the payload of a map file (the MapData message). The harness seals the mutated
+// payload in a valid envelope with its checksum recomputed (FNV-1a 64, as map_file.cpp), so every
+// input reaches the payload parser and the map's validation; a map that parses must also
+// survive a save/load round trip and answer a retrieval query.
+#include "fuzz_input.h"
+#include "semloc/map/map.pb.h"
+#include "semloc/map/map_file.h"
+
+namespace {
+
+uint64_t fnv1a64(std::string_view s) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  semloc::proto::MapFile f;
+  f.set_magic("semloc-map");
+  f.set_version(semloc::kMapFormatVersion);
+  f.set_kind("map");
+  f.set_payload(std::string(semloc::fuzz::asText(data, size)));
+  f.set_checksum(fnv1a64(f.payload()));
+  const std::string bytes = f.SerializeAsString();
+  semloc::fuzz::expectCleanErrors([&] {
+    const semloc::SparseMap map = semloc::parseMap(bytes, "fuzz.map");
+    semloc::parseMap(semloc::serializeMap(map), "round trip");
+    if (!map.frames.empty() && !map.vocabulary.empty())
+      map.queryFrames(map.frames.front().descriptors, 2);
+  });
+  return 0;
+}
