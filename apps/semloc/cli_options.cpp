@@ -78,6 +78,8 @@ void addPrePassOptions(CLI::App* cmd, PrePasses& passes, int& budget, const std:
       ->default_str(prePassesName(passes));
   cmd->add_option("--pre-pass-budget", budget, scope + "per-class-fixed: features per pass")
       ->capture_default_str();
+}
+
 void addDetectorOptions(CLI::App* cmd, DetectorOptions& d, CLI::Option* detections) {
   auto* model = cmd->add_option("--detector", d.model,
                                 "ONNX detector run on the images instead of a detections file "

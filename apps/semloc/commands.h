@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "semloc/pipeline/class_passes.h"
-#include "semloc/matching/matcher.h"
 #include "semloc/detection/detect_images.h"
+#include "semloc/matching/matcher.h"
+#include "semloc/pipeline/class_passes.h"
 
 namespace semloc::cli {
 

@@ -57,7 +57,8 @@ void keepLabelled(Features& f, std::vector<LabelSet>& labels) {
 // network pass per class on the image masked to that class's boxes, a fixed number of points per
 // pass; each keypoint carries the one class of its pass.
 void perClassFeatures(const TwoViewImage& img, const FeatureExtractor& extractor,
-                      const LabelSet& class_filter, Features& features, std::vector<LabelSet>& labels) {
+                      const LabelSet& class_filter, Features& features,
+                      std::vector<LabelSet>& labels) {
   features = Features{};
   features.descriptors = cv::Mat(0, 0, CV_32F);
   labels.clear();
@@ -81,8 +82,8 @@ void perClassFeatures(const TwoViewImage& img, const FeatureExtractor& extractor
 // when given, else extract them. A learned extractor without masked_input runs its network once
 // and selects keypoints by the union mask (the network's cost does not shrink with a mask).
 void twoViewFeatures(const TwoViewImage& img, const FeatureExtractor& extractor, bool masked,
-                     const LabelSet& class_filter, const TwoViewOptions& options, Features& features,
-                     std::vector<LabelSet>& labels) {
+                     const LabelSet& class_filter, const TwoViewOptions& options,
+                     Features& features, std::vector<LabelSet>& labels) {
   if (masked && extractor.options().masked_input)
     return perClassFeatures(img, extractor, class_filter, features, labels);
   if (masked && options.pre_passes != PrePasses::kUnion && !extractor.options().learned()) {
