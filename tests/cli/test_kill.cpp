@@ -136,7 +136,7 @@ struct KillFixture {
     fs::remove_all(dir);
     synth_args =
         "synth --size 640x480 --map-frames 12 --frames 4 --sequences td_yaw "
-        "--stats-frames 0 --threads 2 --textures none --out ";
+        "--stats-frames 0 --threads 2 --textures procedural --out ";
     EXPECT_EQ(runToEnd(synth_args + (dir / "data").string()).first, 0);
     EXPECT_EQ(runToEnd(mapArgs(dir / "tiny.map")).first, 0);
   }

@@ -73,7 +73,7 @@ TEST(ParserHardening, ClassIdsOutOfRangeNameTheEntry) {
   const fs::path p = tmp / "classes.json";
   writeFileAtomic(p, R"([{"name":"vent","id":2147483647},{"name":"bag"}])");  // id + 1 overflowed
   EXPECT_INPUT_ERROR(loadClassSet(p),
-                     "classes.json: class entry 0: id: 2147483647 outside [0, 63]");
+                     "classes.json: class entry 0: id: 2147483647 outside [0, 4095]");
   writeFileAtomic(p, R"([{"name":"vent","id":1e30}])");
   EXPECT_INPUT_ERROR(loadClassSet(p), "class entry 0: id");
 }

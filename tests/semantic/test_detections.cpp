@@ -38,7 +38,8 @@ TEST(Classes, UserSetFromJsonAndErrors) {
   EXPECT_EQ(c.staticMask(), 1u << 3);
   std::ofstream(tmp / "dup.json") << R"([{"name": "a", "id": 1}, {"name": "a", "id": 2}])";
   EXPECT_THROW(loadClassSet(tmp / "dup.json"), InputError);
-  std::ofstream(tmp / "big.json") << R"([{"name": "a", "id": 64}])";
+  // Ids beyond 63 are fine (LabelSet has no size limit), beyond kMaxClassId they are not.
+  std::ofstream(tmp / "big.json") << R"([{"name": "a", "id": 5000}])";
   EXPECT_THROW(loadClassSet(tmp / "big.json"), InputError);
 }
 
