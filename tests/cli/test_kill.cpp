@@ -180,9 +180,9 @@ void killAndRerun(const std::string& args, const fs::path& out, int kills, uint6
     const FolderCheck c = checkFolder(fs::is_directory(out) ? out : out.parent_path());
     SCOPED_TRACE(args + " killed after " + std::to_string(d) + " s");
     EXPECT_TRUE(c.broken.empty()) << c.broken.front();
-    if (folder_marker && was_killed) {
-      EXPECT_FALSE(isComplete(out));
-    }
+    // A kill may land after the marker is written and before the process exits: a folder with
+    // its marker must then be complete, which the check above has just verified. (Expecting no
+    // marker after every kill made the test fail under load.)
   }
   EXPECT_GE(killed, kills / 2) << "most kills should land before the command ends";
   ASSERT_EQ(runToEnd(args).first, 0) << "rerun after the kills: " << args;
@@ -232,12 +232,10 @@ TEST(KillTest, DemoQuickLeavesNoBrokenFileAndFinishesWithReuse) {
   for (int k = 0; k < 3; ++k) {
     const double d = delay(rng);
     SCOPED_TRACE("demo killed after " + std::to_string(d) + " s");
-    const bool killed = runAndKill(args, d);
+    runAndKill(args, d);
+    // Killed or not, whatever is there is valid (a folder with its marker is complete).
     const FolderCheck c = checkFolder(out);
     EXPECT_TRUE(c.broken.empty()) << c.broken.front();
-    if (killed) {
-      EXPECT_FALSE(isComplete(out));
-    }
   }
   ASSERT_EQ(runToEnd(args).first, 0) << args;
   const FolderCheck c = checkFolder(out);
