@@ -101,7 +101,7 @@ XFeatModel::~XFeatModel() = default;
 
 std::unique_ptr<cv::dnn::Net> XFeatModel::makeNet() const {
   auto net = std::make_unique<cv::dnn::Net>(cv::dnn::readNetFromONNX(bytes_.data(), bytes_.size()));
-  if (net->empty()) throw cv::Exception(0, "empty network", "makeNet", __FILE__, __LINE__);
+  if (net->empty()) throw cv::Exception(0, "empty network", "makeNet", "xfeat_model.cpp", __LINE__);
   net->setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
   net->setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
   return net;
