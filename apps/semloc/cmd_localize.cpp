@@ -130,11 +130,28 @@ void registerLocalize(CLI::App& app) {
   cmd->add_option("--min-inliers", o.min_inliers, "Inliers needed for success")
       ->capture_default_str();
   cmd->add_option("--fallback-inliers", o.fallback_inliers,
-                  "semantic-fallback: accept the semantic pose at this many inliers")
+                  "semantic-fallback: the semantic-weighted pose stands at this many inliers; "
+                  "below, the baseline's attempt runs too and the pose with more inliers is taken")
       ->capture_default_str();
-  cmd->add_option("--fallback-agreement", o.fallback_agreement,
-                  "semantic-fallback: a semantic pose with enough inliers stands when it explains "
-                  "this share of the union pose's support (0 = off)")
+  cmd->add_option("--static-weight", o.prior.static_weight,
+                  "Weighted modes: weight of a match of a static class on both sides")
+      ->capture_default_str();
+  cmd->add_option("--unlabelled-weight", o.prior.unlabelled_weight,
+                  "Weighted modes: weight of a match with an unlabelled keypoint or landmark")
+      ->capture_default_str();
+  cmd->add_option("--inconsistent-weight", o.prior.inconsistent_weight,
+                  "Weighted modes: weight of a match between different static classes")
+      ->capture_default_str();
+  cmd->add_option("--movable-weight", o.prior.movable_weight,
+                  "Weighted modes: weight of a match in a movable box or on a movable landmark")
+      ->capture_default_str();
+  cmd->add_option("--max-movable-share", o.prior.max_movable_share,
+                  "Weighted modes: reject a pose more than this share of whose inliers are "
+                  "movable (negative evidence; 1 = off)")
+      ->capture_default_str();
+  cmd->add_option("--retrieval-movable-weight", o.prior.retrieval_movable_weight,
+                  "Weighted modes: weight of the words of keypoints in movable boxes in "
+                  "retrieval (0 = left out)")
       ->capture_default_str();
   addSeedOption(cmd, {&o.seed, &o.matcher.seed}, "Seed of every random choice");
   cmd->add_flag("--force", o.force_extractor, "Allow extractor settings other than the map's");

@@ -24,12 +24,13 @@ const test::SynthMapFixture& heavy() {
   return f;
 }
 
-LocalizationSummary runMode(LocalizationMode mode) {
+LocalizationSummary runMode(LocalizationMode mode, bool with_detections = true) {
   LocalizerOptions o;
   o.mode = mode;
   const Localizer loc(heavy().map, o);
   const auto& q = heavy().queries.front();
-  return summarize(localizeSequence(loc, q, q.detections ? &*q.detections : nullptr, 2));
+  const DetectionSet* dets = with_detections && q.detections ? &*q.detections : nullptr;
+  return summarize(localizeSequence(loc, q, dets, 2));
 }
 
 TEST(LocalizationHeavyChanges, BaselineFailsOnMostFrames) {
@@ -55,6 +56,28 @@ TEST(LocalizationHeavyChanges, BaselineFailsOnMostFrames) {
     SCOPED_TRACE(localizationModeName(mode) + ": " + s.toText());
     EXPECT_GE(s.success_rate, min_rate);
   }
+}
+
+// Issue 14's checks. Measured when written: baseline 4/10 within bounds (0 confidently wrong);
+// semantic-weighted 7/10 (0) with the query's detections and 3/10 (1) without; semantic-fallback
+// 7/10 (0).
+TEST(LocalizationHeavyChanges, WeightedModesWithAndWithoutDetections) {
+  const LocalizationSummary base = runMode(LocalizationMode::kBaseline);
+  SCOPED_TRACE("baseline: " + base.toText());
+  // Without the query's detections every correspondence of the query is unlabelled: the
+  // weighted mode orders and scores by the map's labels only, and stays within one frame of
+  // the baseline.
+  const LocalizationSummary blind = runMode(LocalizationMode::kSemanticWeighted, false);
+  SCOPED_TRACE("semantic-weighted without detections: " + blind.toText());
+  EXPECT_LE(std::abs(blind.within_bounds - base.within_bounds), 1);
+  // With them it beats the baseline, and the fallback (which also tries the baseline's
+  // attempt) never does worse than the baseline.
+  const LocalizationSummary weighted = runMode(LocalizationMode::kSemanticWeighted);
+  SCOPED_TRACE("semantic-weighted: " + weighted.toText());
+  EXPECT_GT(weighted.within_bounds, base.within_bounds);
+  const LocalizationSummary fallback = runMode(LocalizationMode::kSemanticFallback);
+  SCOPED_TRACE("semantic-fallback: " + fallback.toText());
+  EXPECT_GE(fallback.within_bounds, base.within_bounds);
 }
 
 }  // namespace

@@ -39,10 +39,21 @@ TEST(ModeStrategy, EachModeDecidedOnce) {
   EXPECT_FALSE(s.needsAllLandmarks());  // the semantic mode never reads the full index
   EXPECT_EQ(s.match_set, "semantic");
 
+  // The weighted modes see the whole image, match static keypoints class by class and every
+  // other keypoint against every landmark, movable ones included (issue 14).
+  const ModeStrategy w = modeStrategy(LocalizationMode::kSemanticWeighted);
+  EXPECT_EQ(w.mask, ModeStrategy::Mask::kWholeImage);
+  EXPECT_EQ(w.primary, ModeStrategy::Primary::kStaticFirst);
+  EXPECT_TRUE(w.static_landmarks && w.weighted && w.retrieve_weighted);
+  EXPECT_FALSE(w.fallback || w.non_movable_landmarks);
+  EXPECT_TRUE(w.needsAllLandmarks() && w.needsStaticLandmarks());
+  EXPECT_EQ(w.match_set, "weighted");
+
   const ModeStrategy f = modeStrategy(LocalizationMode::kSemanticFallback);
-  EXPECT_TRUE(f.static_landmarks && f.fallback);
+  EXPECT_TRUE(f.static_landmarks && f.weighted && f.fallback);
+  EXPECT_EQ(f.mask, ModeStrategy::Mask::kWholeImage);  // the baseline's features, for its attempt
   EXPECT_TRUE(f.needsAllLandmarks() && f.needsStaticLandmarks());
-  EXPECT_TRUE(f.non_movable_landmarks);  // the additions never match a movable landmark
+  EXPECT_FALSE(f.non_movable_landmarks);
 
   const ModeStrategy e = modeStrategy(LocalizationMode::kExcludeMovable);
   EXPECT_EQ(e.mask, ModeStrategy::Mask::kOutsideMovable);
@@ -69,10 +80,6 @@ TEST(QueryFeatures, MaskPerMode) {
   EXPECT_EQ(ex.at<uint8_t>(inside_vent), 255);
   EXPECT_EQ(ex.at<uint8_t>(inside_bag), 0);
   EXPECT_EQ(ex.at<uint8_t>(outside), 255);
-  const cv::Mat fb = queryMask(ModeStrategy::Mask::kStaticOrUnboxed, dets, size, kClasses);
-  EXPECT_EQ(fb.at<uint8_t>(inside_vent), 255);
-  EXPECT_EQ(fb.at<uint8_t>(inside_bag), 0);
-  EXPECT_EQ(fb.at<uint8_t>(outside), 255);
 }
 
 TEST(QueryFeatures, MatchSetsPerRule) {
@@ -88,6 +95,9 @@ TEST(QueryFeatures, MatchSetsPerRule) {
   splitMatchSets(ModeStrategy::Primary::kStaticLabelled, kClasses, q);
   EXPECT_EQ(q.primary, (std::vector<int>{0, 3, 4}));
   EXPECT_EQ(q.additions, (std::vector<int>{1}));  // only unlabelled keypoints, never movable
+  splitMatchSets(ModeStrategy::Primary::kStaticFirst, kClasses, q);
+  EXPECT_EQ(q.primary, (std::vector<int>{0, 3, 4}));
+  EXPECT_EQ(q.additions, (std::vector<int>{1, 2}));  // every other keypoint, movable included
 }
 
 TEST(ClassRule, LandmarkClassConsistent) {

@@ -98,6 +98,35 @@ TEST_P(VocabTreeTest, QueryRanksTheSameFrameFirst) {
   EXPECT_NEAR(l1Score(db.vectors()[0], db.vectors()[0]), 1.0, 1e-5);
 }
 
+// Weighted term frequencies (the weighted relocalization modes' retrieval, issue 14): equal
+// weights give the unweighted vector, a zero weight drops the row, and a row's weight shifts
+// its word's share.
+TEST_P(VocabTreeTest, WeightedTransform) {
+  const SyntheticDescriptors s(GetParam(), 3);
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < s.frames; ++i) images.push_back(s.draw(i, 1));
+  VocabularyOptions o;
+  o.depth = 3;
+  const VocabularyTree tree = VocabularyTree::train(images, GetParam(), o);
+  const cv::Mat q = s.draw(4, 2);
+  const BowVector plain = tree.transform(q);
+  const BowVector equal = tree.transform(q, std::vector<float>(q.rows, 0.3f));
+  ASSERT_EQ(equal.words, plain.words);
+  for (size_t i = 0; i < plain.size(); ++i) EXPECT_NEAR(equal.values[i], plain.values[i], 1e-6);
+  // Zero weight on the second half = the first half alone.
+  std::vector<float> half(q.rows, 1.0f);
+  for (int r = q.rows / 2; r < q.rows; ++r) half[r] = 0;
+  const BowVector first = tree.transform(q.rowRange(0, q.rows / 2));
+  const BowVector dropped = tree.transform(q, half);
+  ASSERT_EQ(dropped.words, first.words);
+  for (size_t i = 0; i < first.size(); ++i) EXPECT_NEAR(dropped.values[i], first.values[i], 1e-6);
+  EXPECT_TRUE(tree.transform(q, std::vector<float>(q.rows, 0.0f)).empty());
+  EXPECT_THROW(tree.transform(q, std::vector<float>(3, 1.0f)), OptionError);
+  std::vector<float> negative(q.rows, 1.0f);
+  negative[0] = -1;
+  EXPECT_THROW(tree.transform(q, negative), OptionError);
+}
+
 TEST_P(VocabTreeTest, TrainingIsSeededAndStoredExactly) {
   const SyntheticDescriptors s(GetParam(), 5);
   std::vector<cv::Mat> images;

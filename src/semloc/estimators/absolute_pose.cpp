@@ -169,6 +169,23 @@ double inlierRmsPx(const std::vector<Eigen::Vector2d>& pixels,
   return std::sqrt(sq / result.num_inliers);
 }
 
+bool poseFromSample(const std::vector<Eigen::Vector2d>& normalized,
+                    const std::vector<Eigen::Vector2d>& pixels,
+                    const std::vector<Eigen::Vector3d>& points_world, const size_t idx[4],
+                    const Camera& camera, double inlier_px, Rigid3& T_cam_world) {
+  const Eigen::Vector2d xs[3] = {normalized[idx[0]], normalized[idx[1]], normalized[idx[2]]};
+  const Eigen::Vector3d Xs[3] = {points_world[idx[0]], points_world[idx[1]], points_world[idx[2]]};
+  double best_fourth = std::numeric_limits<double>::infinity();
+  for (const Rigid3& T : solveP3P(xs, Xs)) {
+    const double e = reprojectionErrorPx(camera, T, points_world[idx[3]], pixels[idx[3]]);
+    if (e < best_fourth) {
+      best_fourth = e;
+      T_cam_world = T;
+    }
+  }
+  return best_fourth < inlier_px;
+}
+
 AbsolutePoseResult estimateAbsolutePose(const std::vector<Eigen::Vector2d>& pixels,
                                         const std::vector<Eigen::Vector3d>& points_world,
                                         const Camera& camera, const AbsolutePoseOptions& options) {
@@ -195,19 +212,9 @@ AbsolutePoseResult estimateAbsolutePose(const std::vector<Eigen::Vector2d>& pixe
         for (int j = 0; j < k; ++j) fresh = fresh && idx[j] != idx[k];
       } while (!fresh);
     }
-    const Eigen::Vector2d xs[3] = {normalized[idx[0]], normalized[idx[1]], normalized[idx[2]]};
-    const Eigen::Vector3d Xs[3] = {points_world[idx[0]], points_world[idx[1]],
-                                   points_world[idx[2]]};
-    double best_fourth = std::numeric_limits<double>::infinity();
     Rigid3 chosen;
-    for (const Rigid3& T : solveP3P(xs, Xs)) {
-      const double e = reprojectionErrorPx(camera, T, points_world[idx[3]], pixels[idx[3]]);
-      if (e < best_fourth) {
-        best_fourth = e;
-        chosen = T;
-      }
-    }
-    if (!(best_fourth < options.inlier_px)) continue;
+    if (!poseFromSample(normalized, pixels, points_world, idx, camera, options.inlier_px, chosen))
+      continue;
     const int count =
         countInliers(camera, chosen, pixels, points_world, options.inlier_px, nullptr);
     if (count > best.num_inliers) {

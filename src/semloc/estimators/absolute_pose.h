@@ -38,6 +38,14 @@ AbsolutePoseResult estimateAbsolutePose(const std::vector<Eigen::Vector2d>& pixe
                                         const std::vector<Eigen::Vector3d>& points_world,
                                         const Camera& camera, const AbsolutePoseOptions& options);
 
+// One RANSAC sample's pose: Gao's P3P on the correspondences idx[0..2] (normalised
+// coordinates), and the solution that reprojects idx[3] best. False when there is none, or it
+// reprojects idx[3] no closer than inlier_px; T_cam_world is then unspecified.
+bool poseFromSample(const std::vector<Eigen::Vector2d>& normalized,
+                    const std::vector<Eigen::Vector2d>& pixels,
+                    const std::vector<Eigen::Vector3d>& points_world, const size_t idx[4],
+                    const Camera& camera, double inlier_px, Rigid3& T_cam_world);
+
 // The refinement step of estimateAbsolutePose, for callers that time it apart (run RANSAC with
 // refine = false, then this): refines result's pose on its inliers (refineAbsolutePose) and
 // keeps the refined pose, with its recounted inliers, unless it has fewer than 90% of the

@@ -7,7 +7,7 @@ namespace semloc {
 namespace {
 
 const std::vector<std::string> kModeNames = {"baseline", "semantic", "semantic-fallback",
-                                             "exclude-movable"};
+                                             "exclude-movable", "semantic-weighted"};
 
 std::string joinedNames() {
   std::string s;
@@ -47,12 +47,13 @@ ModeStrategy modeStrategy(LocalizationMode mode) {
       s.match_set = "semantic";
       break;
     case LocalizationMode::kSemanticFallback:
-      s.mask = ModeStrategy::Mask::kStaticOrUnboxed;
-      s.primary = ModeStrategy::Primary::kStaticLabelled;
+    case LocalizationMode::kSemanticWeighted:
+      s.primary = ModeStrategy::Primary::kStaticFirst;
       s.static_landmarks = true;
-      s.fallback = true;
-      s.non_movable_landmarks = true;
-      s.match_set = "semantic";
+      s.weighted = true;
+      s.retrieve_weighted = true;
+      s.fallback = mode == LocalizationMode::kSemanticFallback;
+      s.match_set = "weighted";
       break;
   }
   return s;

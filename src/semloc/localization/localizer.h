@@ -13,10 +13,13 @@
 
 namespace semloc {
 
+struct QueryFeatures;
+
 // The relocalizer: one loaded map, read-only; localize() is const and safe to call from many
 // threads at once (every random choice is seeded by the `seed` argument). Its stages, in order
 // (docs/ARCHITECTURE.md): extractQueryFeatures, retrieveCandidates, matchCandidates (matchToMap
-// per candidate) + aggregateCorrespondences, estimatePose, semanticFallback, pictureMatches.
+// per candidate) + aggregateCorrespondences, estimatePose or weightedUnion, pictureMatches;
+// semantic-fallback runs retrieval to pose a second time with the baseline's strategy.
 // What the mode changes at each stage is its ModeStrategy, decided once here.
 class Localizer {
  public:
@@ -41,6 +44,16 @@ class Localizer {
   struct Impl;
 
  private:
+  // Retrieval, matching and pose of one strategy on the query's features, into r. Returns the
+  // share of the pose's support that is movable (movableSupportShare; 0 without a pose).
+  double localizeAttempt(const QueryFeatures& query, const ModeStrategy& mode, uint64_t seed,
+                         LocalizationResult& r) const;
+  // semantic-fallback: the baseline's attempt on the same features; its result replaces r when
+  // it has more inliers, unless it is mostly movable (LocalizerOptions::prior's
+  // max_movable_share), or r is and it is not. The stage times add up.
+  void secondAttempt(const QueryFeatures& query, uint64_t seed, double first_movable,
+                     LocalizationResult& r) const;
+
   const SparseMap& map_;
   LocalizerOptions options_;
   std::unique_ptr<Impl> impl_;

@@ -18,8 +18,7 @@ void LocalizerOptions::Check() const {
   ransac.Check();
   require(min_inliers >= 4, "localizer: min_inliers must be >= 4 (P3P needs four points)");
   require(fallback_inliers >= min_inliers, "localizer: fallback_inliers must be >= min_inliers");
-  require(fallback_agreement >= 0 && fallback_agreement <= 1,
-          "localizer: fallback_agreement must be in [0, 1] (0 = off)");
+  prior.Check();
 }
 
 nlohmann::json LocalizerOptions::toJson() const {
@@ -43,7 +42,7 @@ nlohmann::json LocalizerOptions::toJson() const {
           {"cauchy_px", ransac.cauchy_px},
           {"min_inliers", min_inliers},
           {"fallback_inliers", fallback_inliers},
-          {"fallback_agreement", fallback_agreement},
+          {"prior", prior.toJson()},
           {"seed", seed}};
 }
 

@@ -5,6 +5,7 @@
 
 #include "semloc/estimators/absolute_pose.h"
 #include "semloc/localization/localization_mode.h"
+#include "semloc/localization/semantic_prior.h"
 #include "semloc/matching/matcher.h"
 
 namespace semloc {
@@ -34,13 +35,12 @@ struct LocalizerOptions {
   int essential_min_inliers = 8;  // candidates with fewer E inliers are dropped
   AbsolutePoseOptions ransac;     // 3 px, 1000 iterations, Cauchy refinement
   int min_inliers = 10;           // success bound
-  int fallback_inliers = 20;      // semantic-fallback: accept the semantic pose at this many
-  // semantic-fallback, beyond the issue: a semantic pose with >= fallback_inliers inliers is
-  // checked against the whole image: the unlabelled matches are added as below T and RANSAC
-  // runs on the union; the semantic pose stands when its inliers among the union's
-  // correspondences are >= this share of the union pose's inliers, else the union pose is taken
-  // (look-alike objects of the opposite wall give consistent wrong semantic poses). 0 = off.
-  double fallback_agreement = 0.5;
+  // semantic-fallback: the semantic-weighted pose stands at this many inliers; below, the
+  // baseline's attempt runs too and the pose with more inliers is taken.
+  int fallback_inliers = 20;
+  // The weighted modes: the weight of each kind of correspondence, negative evidence, and the
+  // weight of movable keypoints' words in retrieval.
+  SemanticPriorOptions prior;
   uint64_t seed = 0;             // per-query RANSAC seed (the batch runner mixes in the frame)
   bool force_extractor = false;  // allow extractor settings other than the map's
   // A learned extractor's model file for the query features ("" = the model search,

@@ -85,9 +85,11 @@ QueryMatchSet makeQueryMatchSet(const QueryFeatures& query, const std::vector<in
 }
 
 std::vector<Candidate> retrieveCandidates(const SparseMap& map, const cv::Mat& descriptors,
+                                          const std::vector<float>& weights,
                                           const LocalizerOptions& options) {
   std::vector<Candidate> out;
-  const std::vector<RetrievalResult> ranked = map.queryFrames(descriptors, options.candidates);
+  const std::vector<RetrievalResult> ranked =
+      map.queryFrames(descriptors, weights, options.candidates);
   for (const RetrievalResult& c : ranked) {
     if (options.neighbourhood_m > 0 && !out.empty() &&
         !viewsNear(map.frames[out.front().frame].T_world_cam, map.frames[c.frame].T_world_cam,

@@ -59,7 +59,9 @@ QueryMatchSet makeQueryMatchSet(const QueryFeatures& query, const std::vector<in
 
 // Stage 2: the vocabulary tree's best frames for the query descriptors, keeping only those near
 // the best-scored one (LocalizerOptions::neighbourhood_m / _deg), in retrieval order.
+// weights: one per descriptor row for a weighted query (retrievalWeights), or empty.
 std::vector<Candidate> retrieveCandidates(const SparseMap& map, const cv::Mat& descriptors,
+                                          const std::vector<float>& weights,
                                           const LocalizerOptions& options);
 
 // Everything matchToMap needs besides the set and the frame.
@@ -67,7 +69,8 @@ struct MapMatchContext {
   const SparseMap& map;
   const QueryFeatures& query;
   const LocalizerOptions& options;
-  uint64_t seed = 0;  // the essential check's RANSAC seed
+  uint64_t seed = 0;        // the essential check's RANSAC seed
+  ClassMasks classes = {};  // the map's static and movable classes (the semantic prior)
 };
 
 // Stage 3 for one candidate: the set's ratio-test matches to the frame's landmark keypoints,

@@ -11,9 +11,6 @@ cv::Mat queryMask(ModeStrategy::Mask rule, const std::vector<Detection>& detecti
       return maskFromDetections(detections, size, classes.statik);
     case ModeStrategy::Mask::kOutsideMovable:
       return ~maskFromDetections(detections, size, classes.movable);
-    case ModeStrategy::Mask::kStaticOrUnboxed:
-      return maskFromDetections(detections, size, classes.statik) |
-             ~maskFromDetections(detections, size, classes.movable);
   }
   return {};
 }
@@ -36,8 +33,26 @@ void splitMatchSets(ModeStrategy::Primary rule, const ClassMasks& classes, Query
         else if (l.empty())
           q.additions.push_back(i);
         break;
+      case ModeStrategy::Primary::kStaticFirst:
+        (l & classes.statik ? q.primary : q.additions).push_back(i);
+        break;
     }
   }
+}
+
+std::vector<float> retrievalWeights(const QueryFeatures& query, const ModeStrategy& mode,
+                                    const ClassMasks& classes, double movable_weight) {
+  if (!mode.retrieve_weighted) return {};
+  std::vector<float> w(query.labels.size(), 1.0f);
+  bool any_movable = false, any_weight = false;
+  for (size_t i = 0; i < w.size(); ++i) {
+    if (query.labels[i].intersects(classes.movable)) {
+      w[i] = static_cast<float>(movable_weight);
+      any_movable = true;
+    }
+    any_weight = any_weight || w[i] > 0;
+  }
+  return any_movable && any_weight ? w : std::vector<float>{};
 }
 
 QueryFeatures extractQueryFeatures(const cv::Mat& gray, const std::vector<Detection>& detections,

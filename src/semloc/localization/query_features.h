@@ -36,6 +36,12 @@ cv::Mat queryMask(ModeStrategy::Mask rule, const std::vector<Detection>& detecti
 // additions.
 void splitMatchSets(ModeStrategy::Primary rule, const ClassMasks& classes, QueryFeatures& q);
 
+// The weight of each keypoint's word in retrieval (ModeStrategy::retrieve_weighted): keypoints
+// in movable-class boxes weigh movable_weight, the others 1; empty (unweighted) for other modes
+// and for queries with no keypoint in a movable box or with every weight 0.
+std::vector<float> retrievalWeights(const QueryFeatures& query, const ModeStrategy& mode,
+                                    const ClassMasks& classes, double movable_weight);
+
 // Stage 1 of the relocalizer: features inside the mode's mask, their labels and match sets.
 // An all-zero mask extracts nothing.
 QueryFeatures extractQueryFeatures(const cv::Mat& gray, const std::vector<Detection>& detections,

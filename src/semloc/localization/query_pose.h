@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "semloc/estimators/weighted_absolute_pose.h"
 #include "semloc/localization/localization_result.h"
 #include "semloc/localization/localizer_options.h"
 #include "semloc/localization/map_matching.h"
@@ -26,6 +27,28 @@ struct PoseEstimate {
 PoseEstimate estimatePose(const SparseMap& map, const QueryFeatures& query,
                           const std::vector<Correspondence2D3D>& corrs,
                           const LocalizerOptions& options, uint64_t seed);
+
+// Stage 4 of semantic-weighted (and the fallback's union): each correspondence's weight from
+// its semantics (semanticPriors), then P3P RANSAC with ordered sampling and a weighted score
+// (estimators/estimateAbsolutePoseWeighted), then the refinement as in estimatePose. Without
+// any semantics (every correspondence unlabelled) this is estimatePose.
+PoseEstimate estimatePoseWeighted(const SparseMap& map, const QueryFeatures& query,
+                                  const std::vector<Correspondence2D3D>& corrs,
+                                  const ClassMasks& classes, const LocalizerOptions& options,
+                                  uint64_t seed);
+
+// The prior of every correspondence (LocalizerOptions::prior): weights, and movable marks for
+// negative evidence.
+WeightedCorrespondences semanticPriors(const SparseMap& map, const QueryFeatures& query,
+                                       const std::vector<Correspondence2D3D>& corrs,
+                                       const ClassMasks& classes,
+                                       const SemanticPriorOptions& options);
+
+// The share of the pose's support (correspondences reprojecting within bound_px under the
+// camera-to-world pose) that is movable by matchSemantics; 0 without support.
+double movableSupportShare(const SparseMap& map, const QueryFeatures& query,
+                           const std::vector<Correspondence2D3D>& corrs, const ClassMasks& classes,
+                           const Rigid3& T_world_cam, double bound_px);
 
 // Whether the correspondence's landmark reprojects within bound_px of its query keypoint
 // under T_cam_world.

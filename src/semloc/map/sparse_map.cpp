@@ -18,6 +18,14 @@ std::vector<RetrievalResult> SparseMap::queryFrames(const cv::Mat& descriptors, 
   return database.query(vocabulary.transform(descriptors), k);
 }
 
+std::vector<RetrievalResult> SparseMap::queryFrames(const cv::Mat& descriptors,
+                                                    const std::vector<float>& weights,
+                                                    int k) const {
+  if (weights.empty()) return queryFrames(descriptors, k);
+  if (vocabulary.empty()) throw InputError("map has no vocabulary");
+  return database.query(vocabulary.transform(descriptors, weights), k);
+}
+
 void SparseMap::rebuildDatabase() {
   database.reset(vocabulary.numWords());
   if (vocabulary.empty()) return;

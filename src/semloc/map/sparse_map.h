@@ -72,6 +72,9 @@ class SparseMap {
   size_t numObservations() const;
   // Top-k frames for a query image's descriptors (the vocabulary's transform + database).
   std::vector<RetrievalResult> queryFrames(const cv::Mat& descriptors, int k) const;
+  // The same with a weight per descriptor row (VocabularyTree::transform); empty = unweighted.
+  std::vector<RetrievalResult> queryFrames(const cv::Mat& descriptors,
+                                           const std::vector<float>& weights, int k) const;
   // Recomputes the retrieval database from the frames' descriptors with the vocabulary.
   void rebuildDatabase();
   // Landmark counts per class id (-1 = none).

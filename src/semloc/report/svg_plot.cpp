@@ -415,10 +415,11 @@ struct NamedColor {
   const char* color;
 };
 // Okabe-Ito colours (distinguishable with colour-vision deficiencies), then ground truth.
-constexpr std::array<NamedColor, 7> kKnown = {{{"baseline", "#d55e00"},
+constexpr std::array<NamedColor, 8> kKnown = {{{"baseline", "#d55e00"},
                                                {"semantic", "#0072b2"},
                                                {"semantic-fallback", "#009e73"},
                                                {"exclude-movable", "#cc79a7"},
+                                               {"semantic-weighted", "#6a3d9a"},
                                                {"pre", "#e69f00"},
                                                {"post", "#56b4e9"},
                                                {"ground truth", "#222222"}}};

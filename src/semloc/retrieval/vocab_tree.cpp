@@ -345,6 +345,27 @@ int VocabularyTree::wordOf(const cv::Mat& descriptors, int row) const {
   return nodes_[node].word;
 }
 
+BowVector VocabularyTree::weighWords(const std::vector<uint32_t>& words,
+                                     const std::vector<double>& tf) const {
+  BowVector v;
+  v.words = words;
+  std::vector<double> vals(tf.size());
+  for (size_t i = 0; i < tf.size(); ++i) vals[i] = tf[i] * idf_[v.words[i]];
+  double sum = std::accumulate(vals.begin(), vals.end(), 0.0);
+  if (sum <= 0) {  // every idf zero (one training image): fall back to tf
+    vals = tf;
+    sum = 1.0;
+  }
+  // Drop words of zero weight (present in every training image), then normalise.
+  BowVector out;
+  for (size_t i = 0; i < v.words.size(); ++i) {
+    if (vals[i] <= 0) continue;
+    out.words.push_back(v.words[i]);
+    out.values.push_back(static_cast<float>(vals[i] / sum));
+  }
+  return out;
+}
+
 BowVector VocabularyTree::transform(const cv::Mat& descriptors) const {
   BowVector v;
   if (descriptors.empty() || nodes_.empty()) return v;
@@ -361,21 +382,35 @@ BowVector VocabularyTree::transform(const cv::Mat& descriptors) const {
     tf.push_back(static_cast<double>(j - i) * inv_n);
     i = j;
   }
-  std::vector<double> vals(tf.size());
-  for (size_t i = 0; i < tf.size(); ++i) vals[i] = tf[i] * idf_[v.words[i]];
-  double sum = std::accumulate(vals.begin(), vals.end(), 0.0);
-  if (sum <= 0) {  // every idf zero (one training image): fall back to tf
-    vals = tf;
-    sum = 1.0;
+  return weighWords(v.words, tf);
+}
+
+BowVector VocabularyTree::transform(const cv::Mat& descriptors,
+                                    const std::vector<float>& weights) const {
+  BowVector v;
+  if (descriptors.empty() || nodes_.empty()) return v;
+  checkDescriptors(descriptors);
+  require(weights.size() == static_cast<size_t>(descriptors.rows),
+          "vocabulary: one weight per descriptor row");
+  std::vector<std::pair<uint32_t, float>> w(descriptors.rows);
+  double total = 0;
+  for (int r = 0; r < descriptors.rows; ++r) {
+    require(weights[r] >= 0 && std::isfinite(weights[r]), "vocabulary: weights must be >= 0");
+    w[r] = {static_cast<uint32_t>(wordOf(descriptors, r)), weights[r]};
+    total += weights[r];
   }
-  // Drop words of zero weight (present in every training image), then normalise.
-  BowVector out;
-  for (size_t i = 0; i < v.words.size(); ++i) {
-    if (vals[i] <= 0) continue;
-    out.words.push_back(v.words[i]);
-    out.values.push_back(static_cast<float>(vals[i] / sum));
+  if (total <= 0) return v;
+  std::sort(w.begin(), w.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<double> tf;
+  for (size_t i = 0; i < w.size();) {
+    size_t j = i;
+    double sum_w = 0;
+    for (; j < w.size() && w[j].first == w[i].first; ++j) sum_w += w[j].second;
+    v.words.push_back(w[i].first);
+    tf.push_back(sum_w / total);
+    i = j;
   }
-  return out;
+  return weighWords(v.words, tf);
 }
 
 bool VocabularyTree::operator==(const VocabularyTree& o) const {

@@ -77,6 +77,9 @@ class VocabularyTree {
   // The tf-idf vector of an image's descriptors, L1-normalised. Throws InputError when the
   // descriptor type or width does not match the vocabulary.
   BowVector transform(const cv::Mat& descriptors) const;
+  // The same with a weight (>= 0) per descriptor row: a word's term frequency is the share of
+  // the weight of the rows it holds (equal weights: transform(descriptors), up to rounding).
+  BowVector transform(const cv::Mat& descriptors, const std::vector<float>& weights) const;
 
   bool operator==(const VocabularyTree& other) const;
 
@@ -89,6 +92,8 @@ class VocabularyTree {
 
  private:
   void checkDescriptors(const cv::Mat& descriptors) const;
+  // tf-idf weights of sorted distinct words from their term frequencies, L1-normalised.
+  BowVector weighWords(const std::vector<uint32_t>& words, const std::vector<double>& tf) const;
 
   int branching_ = 10, depth_ = 4;
   DescriptorType type_ = DescriptorType::kFloat;
