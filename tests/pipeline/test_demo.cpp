@@ -127,7 +127,7 @@ TEST(DemoEndToEnd, QuickWritesEverythingAndTheTablesComeFromTheJson) {
   const auto demo = nlohmann::json::parse(slurp(out / "demo.json"));
   const std::vector<std::string> sequences = {"td_yaw", "iva_kibo_trans", "iva_kibo_rot"};
   const std::vector<std::string> modes = {"baseline", "semantic", "semantic-fallback",
-                                          "exclude-movable"};
+                                          "exclude-movable", "semantic-weighted"};
   EXPECT_EQ(demo["sequences"].get<std::vector<std::string>>(), sequences);
   EXPECT_EQ(demo["modes"].get<std::vector<std::string>>(), modes);
   EXPECT_GE(demo["stages"].size(), 6u);

@@ -198,9 +198,9 @@ TEST(SvgPlot, BarChartBarsAndMissingValues) {
 
 TEST(SvgPlot, FixedColoursPerName) {
   EXPECT_EQ(seriesColor("baseline"), seriesColor("baseline"));
-  const std::vector<std::string> modes = {"baseline",        "semantic", "semantic-fallback",
-                                          "exclude-movable", "pre",      "post",
-                                          "ground truth"};
+  const std::vector<std::string> modes = {
+      "baseline", "semantic", "semantic-fallback", "exclude-movable", "semantic-weighted",
+      "pre",      "post",     "ground truth"};
   for (size_t i = 0; i < modes.size(); ++i) {
     EXPECT_EQ(seriesRank(modes[i]), static_cast<int>(i));
     for (size_t j = 0; j < i; ++j) EXPECT_NE(seriesColor(modes[i]), seriesColor(modes[j]));

@@ -223,9 +223,22 @@ std::string localizerSettingsText(const LocalizerOptions& o) {
       << " deg; not in the paper). ";
   else
     s << "Every candidate is matched (no neighbourhood restriction, as the paper and Astrobee). ";
-  s << (o.movable_landmarks ? "exclude-movable and the fallback's additions match every landmark."
-                            : "exclude-movable and the fallback's additions match only landmarks "
-                              "of no movable class.");
+  s << (o.movable_landmarks ? "exclude-movable matches every landmark. "
+                            : "exclude-movable matches only landmarks of no movable class. ");
+  const SemanticPriorOptions& p = o.prior;
+  s << "semantic-weighted keeps every match and weighs it by its semantics (static same class "
+    << p.static_weight << ", unlabelled " << p.unlabelled_weight << ", different static classes "
+    << p.inconsistent_weight << ", movable " << p.movable_weight
+    << ") in ordered sampling and in the RANSAC score; the words of keypoints in movable boxes "
+       "weigh "
+    << p.retrieval_movable_weight << " in retrieval; ";
+  if (p.max_movable_share < 1)
+    s << "a pose more than " << p.max_movable_share
+      << " of whose inliers are movable is rejected. ";
+  else
+    s << "no pose is rejected for movable support. ";
+  s << "semantic-fallback takes the semantic-weighted pose at " << o.fallback_inliers
+    << " inliers or more, and otherwise the one with more inliers of it and the baseline's.";
   return s.str();
 }
 
