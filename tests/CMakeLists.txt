@@ -7,6 +7,9 @@ list(FILTER SEMLOC_TEST_SOURCES EXCLUDE REGEX "/tests/package/")
 add_executable(semloc_tests ${SEMLOC_TEST_SOURCES})
 target_link_libraries(semloc_tests PRIVATE semloc semloc_warnings GTest::gtest GTest::gtest_main)
 target_include_directories(semloc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The generated Astrobee map classes (tests write Astrobee maps with them).
+target_include_directories(semloc_tests SYSTEM PRIVATE
+  $<TARGET_PROPERTY:semloc_astrobee_proto,INTERFACE_INCLUDE_DIRECTORIES>)
 target_compile_definitions(semloc_tests PRIVATE
   SEMLOC_SHARED_DIR="${SEMLOC_SHARED_DIR}"
   SEMLOC_CLI="$<TARGET_FILE:semloc_cli>")

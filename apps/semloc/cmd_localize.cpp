@@ -6,6 +6,7 @@
 #include "semloc/io/dataset.h"
 #include "semloc/localization/localizer.h"
 #include "semloc/localization/sequence_localizer.h"
+#include "semloc/map/astrobee_map.h"
 #include "semloc/map/map_file.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/util/error.h"
@@ -25,6 +26,7 @@ struct LocalizeArgs {
 
 void runLocalize(LocalizeArgs& a) {
   const SparseMap map = loadMap(a.map);
+  requireReproducibleFeatures(map, a.map);
   // A learned map's features are matched by mutual nearest neighbours (with --ratio if given).
   if (map.extractor.learned()) {
     if (!a.ratio_given) a.o.matcher.ratio = MatcherOptions::mutualNearest().ratio;

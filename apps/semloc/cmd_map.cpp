@@ -264,6 +264,7 @@ void registerMap(CLI::App& app) {
   registerMapInfo(map_cmd);
   registerMapPrune(map_cmd);
   registerMapIo(map_cmd);
+  registerMapAstrobee(map_cmd);
   registerVocabTrain(app);
 }
 

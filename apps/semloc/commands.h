@@ -28,6 +28,8 @@ void registerEval(CLI::App& app);
 void registerMap(CLI::App& app);  // map build | info | prune, vocab train
 // map label | export-colmap | from-colmap (cmd_map_io.cpp), called by registerMap.
 void registerMapIo(CLI::App* map_cmd);
+// `map import-astrobee | export-astrobee` (cmd_map_astrobee.cpp).
+void registerMapAstrobee(CLI::App* map_cmd);
 void registerSynth(CLI::App& app);
 void registerFeatures(CLI::App& app);
 void registerLocalize(CLI::App& app);

@@ -150,6 +150,26 @@ target_link_libraries(semloc_map PRIVATE protobuf::libprotobuf)
 install(FILES ${SEMLOC_PROTO_DIR}/semloc/map/map.pb.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/semloc/map)
 
+# Astrobee's sparse map schema (io/astrobee_map.proto), for io/astrobee_map_file: the same kind
+# of object library, its header reachable by the io layer's sources (and the tests, which write
+# Astrobee maps with it).
+file(MAKE_DIRECTORY ${SEMLOC_PROTO_DIR}/semloc/io)
+add_custom_command(
+  OUTPUT ${SEMLOC_PROTO_DIR}/semloc/io/astrobee_map.pb.cc
+         ${SEMLOC_PROTO_DIR}/semloc/io/astrobee_map.pb.h
+  COMMAND protobuf::protoc --cpp_out=${SEMLOC_PROTO_DIR} -I ${CMAKE_SOURCE_DIR}/src
+          ${CMAKE_CURRENT_SOURCE_DIR}/io/astrobee_map.proto
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/astrobee_map.proto protobuf::protoc
+  COMMENT "protoc semloc/io/astrobee_map.proto")
+add_library(semloc_astrobee_proto OBJECT ${SEMLOC_PROTO_DIR}/semloc/io/astrobee_map.pb.cc)
+target_include_directories(semloc_astrobee_proto SYSTEM PUBLIC ${SEMLOC_PROTO_DIR})
+target_link_libraries(semloc_astrobee_proto PUBLIC protobuf::libprotobuf)
+set_target_properties(semloc_astrobee_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_sources(semloc_io PRIVATE $<TARGET_OBJECTS:semloc_astrobee_proto>)
+add_dependencies(semloc_io semloc_astrobee_proto)
+target_include_directories(semloc_io SYSTEM PRIVATE ${SEMLOC_PROTO_DIR})
+target_link_libraries(semloc_io PRIVATE protobuf::libprotobuf)
+
 # The installed library: every layer and the umbrella semloc::semloc, with a package config
 # (cmake/semlocConfig.cmake.in) that finds their dependencies.
 set_target_properties(semloc PROPERTIES EXPORT_NAME semloc)

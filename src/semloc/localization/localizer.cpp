@@ -6,6 +6,7 @@
 #include "semloc/localization/query_features.h"
 #include "semloc/localization/query_pose.h"
 #include "semloc/localization/semantic_fallback.h"
+#include "semloc/map/astrobee_map.h"
 #include "semloc/util/error.h"
 #include "semloc/util/stopwatch.h"
 
@@ -42,6 +43,7 @@ struct Localizer::Impl {
 Localizer::Localizer(const SparseMap& map, const LocalizerOptions& options)
     : map_(map), options_(options), impl_(std::make_unique<Impl>()) {
   options_.Check();
+  requireReproducibleFeatures(map_, "localizer: map");
   requireMapExtractor(map_, map_.extractor, options_.force_extractor);
   require(!map_.vocabulary.empty(), "localizer: the map has no vocabulary (retrieval needs one)");
   impl_->strategy = modeStrategy(options_.mode);
