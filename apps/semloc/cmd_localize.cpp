@@ -18,6 +18,7 @@ namespace {
 // The command's inputs and outputs; the localizer's settings are LocalizerOptions' own fields.
 struct LocalizeArgs {
   std::string map, sequence, detections, out;
+  std::string image_folder = "gray";  // --image-folder
   int threads = 1;
   bool ratio_given = false;
   LocalizerOptions o;
@@ -34,6 +35,7 @@ void runLocalize(LocalizeArgs& a) {
   }
   const LocalizerOptions& o = a.o;
   SequenceReadOptions ro;
+  ro.image_folder = a.image_folder;
   ro.detections_file = a.detections.empty() ? "detections.json" : "";
   const SequenceData seq = readSequence(a.sequence, ro);
   std::optional<DetectionSet> dets;
@@ -82,6 +84,11 @@ void registerLocalize(CLI::App& app) {
   cmd->add_option("--sequence", a->sequence,
                   "Sequence folder (gray.txt, gray/, groundtruth.txt optional)")
       ->required();
+  cmd->add_option("--image-folder", a->image_folder,
+                  "The sequence's images: gray (undistorted) or gray_raw (as the camera sees: for "
+                  "maps of the raw camera, e.g. Astrobee's nav_cam maps)")
+      ->check(CLI::IsMember({"gray", "gray_raw"}))
+      ->capture_default_str();
   auto* detections =
       cmd->add_option("--detections", a->detections,
                       "Detections JSON (default SEQUENCE/detections.json when present)");

@@ -460,8 +460,19 @@ TEST_F(AstrobeeMapTest, BuiltMapExportsAndReimports) {
     EXPECT_EQ(m.landmarks[i].position, built.landmarks[i].position);
     EXPECT_EQ(m.landmarks[i].observations, built.landmarks[i].observations);
   }
-  // A SURF map (semloc's features = Astrobee's) localizes: the localizer accepts it.
+  // A SURF map (semloc's features, Astrobee's detector settings) localizes, as the built one.
   EXPECT_NO_THROW(requireReproducibleFeatures(m, back.string()));
+  double rate[2] = {0, 0};
+  for (int i = 0; i < 2; ++i) {
+    const fs::path map = i == 0 ? dir_ / "built.map" : back,
+                   out = dir_ / ("loc" + std::to_string(i));
+    r = test::runCli("localize --map " + map.string() + " --sequence " + seq.string() +
+                     " --mode baseline --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    rate[i] = nlohmann::json::parse(readFile(out / "summary.json"))["summary"]["success_rate"];
+  }
+  EXPECT_GE(rate[1], 0.8);
+  EXPECT_GE(rate[1], rate[0] - 0.2);
 }
 
 }  // namespace
