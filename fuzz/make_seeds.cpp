@@ -1,12 +1,14 @@
 // Writes the binary seed corpora: a tiny hand-made map (two frames, three keypoints each, one
 // landmark, float or binary descriptors) as a whole file (map_file/) and as its bare payload
-// (map_payload/), and a 16x12 gray image as PNG and JPEG (image_header/).
+// (map_payload/), the same as Astrobee sparse maps (astrobee_map/: SURF, and ORGBRISK with a
+// tiny DBoW2 vocabulary), and a 16x12 gray image as PNG and JPEG (image_header/).
 // Usage: fuzz_make_seeds CORPUS_ROOT
 #include <cstdio>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
+#include "semloc/map/astrobee_map.h"
 #include "semloc/map/map.pb.h"
 #include "semloc/map/map_file.h"
 #include "semloc/util/atomic_file.h"
@@ -56,6 +58,27 @@ semloc::SparseMap tinyMap(bool binary) {
   return m;
 }
 
+// The tiny map as an Astrobee map: float descriptors as SURF, binary ones as ORGBRISK with a
+// two-word DBoW2 vocabulary (so that the vocabulary messages are reached too).
+semloc::AstrobeeMap tinyAstrobeeMap(bool binary) {
+  semloc::SparseMap m = tinyMap(binary);
+  m.extractor.name = binary ? semloc::astrobeeExtractorName("ORGBRISK") : "surf";
+  if (binary) m.build = {{"astrobee", {{"detector", "ORGBRISK"}, {"histogram_equalization", 1}}}};
+  semloc::AstrobeeMap a = semloc::mapToAstrobee(m, "tiny");
+  if (binary) {
+    semloc::AstrobeeVocabulary v;
+    v.k = 2;
+    v.l = 1;
+    v.nodes = {{1, 0, 0.5, std::string(8, 'a')}, {2, 0, 0.5, std::string(8, 'b')}};
+    v.words = {{0, 1}, {1, 2}};
+    v.num_entries = 2;
+    v.inverted_index = {{0, 0, 0.25}, {1, 1, 0.75}};
+    a.vocab_db = semloc::AstrobeeMap::kBinaryDb;
+    a.vocabulary = v;
+  }
+  return a;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -71,6 +94,7 @@ int main(int argc, char** argv) {
     if (!f.ParseFromString(bytes)) return 1;
     semloc::writeFileAtomic(root / "map_file" / (name + ".map"), bytes);
     semloc::writeFileAtomic(root / "map_payload" / (name + ".payload"), f.payload());
+    semloc::writeAstrobeeMap(root / "astrobee_map" / (name + ".map"), tinyAstrobeeMap(binary));
   }
   cv::Mat image(12, 16, CV_8U);
   for (int y = 0; y < image.rows; ++y)

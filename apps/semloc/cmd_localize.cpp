@@ -28,6 +28,10 @@ struct LocalizeArgs {
 void runLocalize(LocalizeArgs& a) {
   const SparseMap map = loadMap(a.map);
   requireReproducibleFeatures(map, a.map);
+  if (const int he = astrobeeHistogramEqualization(map); he > 0)
+    std::cerr << "semloc localize: warning: " << a.map << " comes from an Astrobee map built "
+              << (he == 2 ? "with unknown histogram equalization" : "on histogram-equalized images")
+              << "; semloc extracts the query features from the images as they are\n";
   // A learned map's features are matched by mutual nearest neighbours (with --ratio if given).
   if (map.extractor.learned()) {
     if (!a.ratio_given) a.o.matcher.ratio = MatcherOptions::mutualNearest().ratio;

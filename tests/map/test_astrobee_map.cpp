@@ -267,6 +267,7 @@ TEST_F(AstrobeeMapTest, AstrobeeWrittenMapRoundTripsAndReprojects) {
   EXPECT_EQ(m.frames[1].timestamp_ns, 1563961231250000000);
   EXPECT_EQ(r.stats.observations, m.numObservations());
   EXPECT_FALSE(m.vocabulary.empty());
+  EXPECT_EQ(astrobeeHistogramEqualization(m), 1);
   // Poses: camera-to-world, the inverse of Astrobee's world-to-camera.
   for (size_t i = 0; i < m.frames.size(); ++i) {
     const Rigid3 T_cw = m.frames[i].T_world_cam.inverse();
@@ -429,6 +430,8 @@ TEST_F(AstrobeeMapTest, BuiltMapExportsAndReimports) {
   src.dir = seq;
   const SparseMap built = buildMap(loadMapSequence(src), o).map;
   ASSERT_GT(built.landmarks.size(), 50u);
+  EXPECT_EQ(astrobeeHistogramEqualization(built), -1);
+  EXPECT_EQ(mapToAstrobee(built, "built").histogram_equalization, 0);
   saveMap(dir_ / "built.map", built);
   const fs::path exported = dir_ / "built_astrobee.map", back = dir_ / "back.map";
   auto r = test::runCli("map export-astrobee " + (dir_ / "built.map").string() + " -o " +

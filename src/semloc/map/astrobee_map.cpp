@@ -320,17 +320,9 @@ AstrobeeFrame frameToAstrobee(const MapFrame& f, const Camera& camera) {
   return a;
 }
 
-}  // namespace
-
-AstrobeeMap mapToAstrobee(const SparseMap& map, const std::string& source) {
-  AstrobeeMap a;
-  a.detector = astrobeeDetectorOf(map, source);
-  a.descriptor_depth = map.binaryDescriptors() ? CV_8U : CV_32F;
-  a.camera = cameraToAstrobee(map.camera);
-  a.histogram_equalization = 0;  // semloc extracts from the images as they are
-  const auto it = map.build.find("astrobee");
-  if (it != map.build.end() && it->is_object()) {
-    const nlohmann::json& j = *it;
+// What an imported map's build record kept of its Astrobee header (astrobeeInfo).
+void restoreAstrobeeInfo(const nlohmann::json& j, AstrobeeMap& a, const std::string& source) {
+  try {
     a.histogram_equalization = j.value("histogram_equalization", 2);
     if (j.contains("undistorted_size") && j["undistorted_size"].is_array() &&
         j["undistorted_size"].size() == 2) {
@@ -339,7 +331,28 @@ AstrobeeMap mapToAstrobee(const SparseMap& map, const std::string& source) {
     }
     if (j.contains("orgbrisk_threshold")) a.orgbrisk_threshold = j["orgbrisk_threshold"].get<int>();
     if (j.contains("descriptor_name")) a.descriptor_name = j["descriptor_name"].get<std::string>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(source + ": bad Astrobee record in the map's build settings: " + e.what());
   }
+}
+
+}  // namespace
+
+int astrobeeHistogramEqualization(const SparseMap& map) {
+  const auto it = map.build.find("astrobee");
+  if (it == map.build.end() || !it->is_object()) return -1;
+  const auto h = it->find("histogram_equalization");
+  return h != it->end() && h->is_number_integer() ? h->get<int>() : -1;
+}
+
+AstrobeeMap mapToAstrobee(const SparseMap& map, const std::string& source) {
+  AstrobeeMap a;
+  a.detector = astrobeeDetectorOf(map, source);
+  a.descriptor_depth = map.binaryDescriptors() ? CV_8U : CV_32F;
+  a.camera = cameraToAstrobee(map.camera);
+  a.histogram_equalization = 0;  // semloc extracts from the images as they are
+  const auto it = map.build.find("astrobee");
+  if (it != map.build.end() && it->is_object()) restoreAstrobeeInfo(*it, a, source);
   for (const MapFrame& f : map.frames) a.frames.push_back(frameToAstrobee(f, map.camera));
   for (const Landmark& l : map.landmarks) {
     AstrobeeLandmark al;

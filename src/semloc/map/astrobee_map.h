@@ -41,6 +41,11 @@ std::string foreignAstrobeeDetector(const SparseMap& map);
 // detector semloc cannot reproduce (localizing against it would match unlike descriptors).
 void requireReproducibleFeatures(const SparseMap& map, const std::string& source);
 
+// The histogram equalization of the Astrobee map a map was imported from (0 off, 1
+// equalizeHist, 2 unknown, 3 CLAHE: Astrobee extracts its features after it), -1 when the map
+// was not imported from Astrobee. semloc extracts query features from the images as they are.
+int astrobeeHistogramEqualization(const SparseMap& map);
+
 struct AstrobeeImportOptions {
   VocabularyOptions vocabulary;  // semloc's vocabulary, trained on the imported descriptors
 
