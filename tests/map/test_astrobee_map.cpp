@@ -391,6 +391,17 @@ TEST_F(AstrobeeMapTest, BadInputsGiveOneErrorNamingTheFile) {
     expectBad(partial, "no_camera.map");
   }
   EXPECT_THROW(readAstrobeeMap(dir_ / "missing.map"), InputError);
+  // A file that reads but does not convert: "SURF" with binary descriptors.
+  AstrobeeMap not_surf = readAstrobeeMap(good);
+  not_surf.detector = "SURF";
+  try {
+    mapFromAstrobee(not_surf, options(), good.string());
+    ADD_FAILURE() << "SURF with binary descriptors was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("a SURF map with descriptors of 64 bytes"),
+              std::string::npos)
+        << e.what();
+  }
 
   // The CLI: exit 2 and nothing written, for a truncated file and for a missing one.
   const fs::path cut = dir_ / "cut6000.map", out = dir_ / "out.map";

@@ -40,7 +40,7 @@ int64_t stemTimestamp(const std::string& name, size_t index) {
     return static_cast<int64_t>(index);
   const int64_t w = std::stoll(whole);
   if (dot == std::string::npos) return w;
-  if (whole.size() > 10) return static_cast<int64_t>(index);  // seconds fit int64 ns
+  if (whole.size() > 10 || w > 9'000'000'000) return static_cast<int64_t>(index);  // int64 ns
   frac = (frac + "000000000").substr(0, 9);
   return w * 1000000000 + std::stoll(frac);
 }
@@ -142,6 +142,19 @@ nlohmann::json astrobeeInfo(const AstrobeeMap& a, const std::string& source) {
   if (a.orgbrisk_threshold) j["orgbrisk_threshold"] = *a.orgbrisk_threshold;
   if (a.descriptor_name) j["descriptor_name"] = *a.descriptor_name;
   return j;
+}
+
+// Astrobee's SURF (OpenCV's, 64 floats; 128 when extended) as semloc's SURF extractor with
+// Astrobee's dynamic threshold. Throws InputError for descriptors of another kind.
+ExtractorOptions surfExtractorOf(const AstrobeeMap& a, const std::string& source) {
+  ExtractorOptions x = ExtractorOptions::surfDynamic();
+  const int bytes = a.descriptorBytes();
+  if (a.descriptor_depth != CV_32F || (bytes != 0 && bytes != 256 && bytes != 512))
+    throw InputError(source + ": a SURF map with descriptors of " + std::to_string(bytes) +
+                     " bytes of depth " + std::to_string(a.descriptor_depth) +
+                     " (SURF's are 64 or 128 floats, depth 5)");
+  x.extended = bytes == 512;
+  return x;
 }
 
 }  // namespace
@@ -246,9 +259,8 @@ AstrobeeImportResult mapFromAstrobee(const AstrobeeMap& a, const AstrobeeImportO
   SparseMap& map = r.map;
   AstrobeeImportStats& st = r.stats;
   map.camera = cameraFromAstrobee(a.camera, source);
-  const bool surf = a.detector == "SURF";
-  if (surf) {
-    map.extractor = ExtractorOptions::surfDynamic();
+  if (a.detector == "SURF") {
+    map.extractor = surfExtractorOf(a, source);
   } else {
     map.extractor = ExtractorOptions{};
     map.extractor.name = astrobeeExtractorName(a.detector);
@@ -285,10 +297,10 @@ std::string astrobeeDetectorOf(const SparseMap& map, const std::string& source) 
   const std::string foreign = foreignAstrobeeDetector(map);
   if (!foreign.empty()) return foreign;
   const ExtractorOptions& x = map.extractor;
-  if (x.name == "surf" && !x.extended && !x.upright && !map.binaryDescriptors()) return "SURF";
+  if (x.name == "surf" && !x.upright && !map.binaryDescriptors()) return "SURF";
   throw InputError(source + ": the map's features are semloc's '" + x.name +
-                   (x.name == "surf" ? (x.extended ? "' (128-D)" : "' (upright)") : "'") +
-                   "; Astrobee's tools read maps of SURF (64-D, oriented), ORGBRISK or TEBLID "
+                   (x.name == "surf" ? "' (upright)" : "'") +
+                   "; Astrobee's tools read maps of SURF (oriented), ORGBRISK or TEBLID "
                    "features only");
 }
 

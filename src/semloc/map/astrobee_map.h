@@ -88,7 +88,8 @@ AstrobeeImportResult mapFromAstrobee(const AstrobeeMap& astrobee,
 // shares, timestamps, semloc's vocabulary and database (Astrobee has no place for them); no
 // vocabulary is written (vocab_db absent). A map imported from Astrobee gets its detector name,
 // histogram equalization, undistorted image size, orgbrisk threshold and descriptor name back;
-// a semloc SURF map (64-D, oriented) is written as detector SURF with histogram equalization 0.
+// a semloc SURF map (oriented; 64-D as Astrobee's own, or 128-D) is written as detector SURF
+// with histogram equalization 0.
 // Throws InputError naming `source` for any other extractor (Astrobee cannot extract it).
 AstrobeeMap mapToAstrobee(const SparseMap& map, const std::string& source);
 
