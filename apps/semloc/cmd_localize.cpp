@@ -6,6 +6,7 @@
 #include "semloc/io/dataset.h"
 #include "semloc/localization/localizer.h"
 #include "semloc/localization/sequence_localizer.h"
+#include "semloc/map/astrobee_map.h"
 #include "semloc/map/map_file.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/util/error.h"
@@ -17,6 +18,7 @@ namespace {
 // The command's inputs and outputs; the localizer's settings are LocalizerOptions' own fields.
 struct LocalizeArgs {
   std::string map, sequence, detections, out;
+  std::string image_folder = "gray";  // --image-folder
   int threads = 1;
   bool ratio_given = false;
   LocalizerOptions o;
@@ -25,6 +27,11 @@ struct LocalizeArgs {
 
 void runLocalize(LocalizeArgs& a) {
   const SparseMap map = loadMap(a.map);
+  requireReproducibleFeatures(map, a.map);
+  if (const int he = astrobeeHistogramEqualization(map); he > 0)
+    std::cerr << "semloc localize: warning: " << a.map << " comes from an Astrobee map built "
+              << (he == 2 ? "with unknown histogram equalization" : "on histogram-equalized images")
+              << "; semloc extracts the query features from the images as they are\n";
   // A learned map's features are matched by mutual nearest neighbours (with --ratio if given).
   if (map.extractor.learned()) {
     if (!a.ratio_given) a.o.matcher.ratio = MatcherOptions::mutualNearest().ratio;
@@ -32,6 +39,7 @@ void runLocalize(LocalizeArgs& a) {
   }
   const LocalizerOptions& o = a.o;
   SequenceReadOptions ro;
+  ro.image_folder = a.image_folder;
   ro.detections_file = a.detections.empty() ? "detections.json" : "";
   const SequenceData seq = readSequence(a.sequence, ro);
   std::optional<DetectionSet> dets;
@@ -80,6 +88,11 @@ void registerLocalize(CLI::App& app) {
   cmd->add_option("--sequence", a->sequence,
                   "Sequence folder (gray.txt, gray/, groundtruth.txt optional)")
       ->required();
+  cmd->add_option("--image-folder", a->image_folder,
+                  "The sequence's images: gray (undistorted) or gray_raw (as the camera sees: for "
+                  "maps of the raw camera, e.g. Astrobee's nav_cam maps)")
+      ->check(CLI::IsMember({"gray", "gray_raw"}))
+      ->capture_default_str();
   auto* detections =
       cmd->add_option("--detections", a->detections,
                       "Detections JSON (default SEQUENCE/detections.json when present)");
