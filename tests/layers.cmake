@@ -43,3 +43,10 @@ semloc_layer_check(features semloc/semantic/classes.h HIDDEN)
 semloc_layer_check(detection semloc/semantic/detections.h VISIBLE)
 semloc_layer_check(detection semloc/map/sparse_map.h HIDDEN)
 semloc_layer_check(semantic semloc/detection/detector.h HIDDEN)
+# The ROS bag importer (issue 17) writes datasets as synth does and sees io and synth; it does
+# not see the map or the relocalizer, and the layers below it do not see it.
+semloc_layer_check(bag semloc/synth/renderer.h VISIBLE)
+semloc_layer_check(bag semloc/map/sparse_map.h HIDDEN)
+semloc_layer_check(bag semloc/localization/localizer.h HIDDEN)
+semloc_layer_check(synth semloc/bag/bag_reader.h HIDDEN)
+semloc_layer_check(io semloc/bag/bag_dataset.h HIDDEN)
