@@ -32,6 +32,8 @@ struct EvalArgs {
   bool relpose = false;
   std::string map;
   RelposeExperimentOptions relpose_options;
+  bool modes_given = false;  // --relpose-modes (else baseline,post with hloc's matches)
+  std::function<void()> finish_hloc;
   bool learned = false;  // also the XFeat rows on the same pairs
   ExtractorOptions learned_extractor = ExtractorOptions::xfeat();
   // form 4
@@ -85,7 +87,7 @@ void runLearnedRows(const EvalArgs& a, const SparseMap& map, const RelposeExperi
     const std::filesystem::path dir = std::filesystem::path(a.out) / "learned";
     writeRelposeTables(ex, dir);
     std::cout << "wrote " << dir.string() << "/relpose.md, relpose.csv, relpose.json, "
-              << "relpose_pairs.csv\n";
+              << "relpose_pairs.csv, hloc_pairs.txt\n";
   }
 }
 
@@ -102,7 +104,8 @@ void runRelposeExperimentCmd(const EvalArgs& a) {
             << " ms per query for retrieval)\n";
   if (!a.out.empty()) {
     writeRelposeTables(ex, a.out);
-    std::cout << "wrote " << a.out << "/relpose.md, relpose.csv, relpose.json, relpose_pairs.csv\n";
+    std::cout << "wrote " << a.out
+              << "/relpose.md, relpose.csv, relpose.json, relpose_pairs.csv, hloc_pairs.txt\n";
   }
   if (a.learned) runLearnedRows(a, map, ex);
 }
@@ -128,6 +131,10 @@ void runEval(const EvalArgs& a) {
         "eval: give exactly one of --estimate/--groundtruth, --runs (with --dataset), "
         "--relpose (with --map and --dataset) or --detections/--groundtruth-detections");
   if (a.learned && !a.relpose) throw OptionError("eval: --learned goes with --relpose");
+  if (a.relpose_options.hloc && !a.relpose)
+    throw OptionError("eval: --hloc-features/--hloc-matches go with --relpose");
+  if (a.relpose_options.hloc && a.learned)
+    throw OptionError("eval: --learned (XFeat) and --hloc-* (hloc's matches) are separate runs");
   if (det) {
     if (a.detections.empty() || a.groundtruth_detections.empty())
       throw OptionError("eval: --detections and --groundtruth-detections go together");
@@ -183,12 +190,14 @@ void registerEval(CLI::App& app) {
   addPrePassOptions(cmd, r.two_view.pre_passes, r.two_view.pre_pass_budget, "--relpose: ");
   cmd->add_option_function<std::string>(
          "--relpose-modes",
-         [&r](const std::string& s) {
+         [&r, a = args.get()](const std::string& s) {
+           a->modes_given = true;
            r.modes.clear();
            for (const std::string& m : splitList(s)) r.modes.push_back(twoViewModeFromName(m));
          },
          "--relpose: comma-separated modes (" + joinList(twoViewModeNames(), ", ") + ")")
       ->default_str(joinList(twoViewModeNames(), ","));
+  args->finish_hloc = addHlocOptions(cmd, r.hloc, "--relpose: ");
   cmd->add_flag("--learned", args->learned,
                 "--relpose: also the learned rows, XFeat (top-k) with mutual nearest neighbours "
                 "on the same pairs (not SuperGlue)");
@@ -228,7 +237,12 @@ void registerEval(CLI::App& app) {
   cmd->add_option("--out", args->out,
                   "Output folder (eval.json + frames.csv; localization.*; relpose.*; "
                   "detection_eval.json)");
-  cmd->callback([args] { runEval(*args); });
+  cmd->callback([args] {
+    args->finish_hloc();
+    RelposeExperimentOptions& ro = args->relpose_options;
+    if (ro.hloc && !args->modes_given) ro.modes = {TwoViewMode::kBaseline, TwoViewMode::kPost};
+    runEval(*args);
+  });
 }
 
 }  // namespace semloc::cli

@@ -55,9 +55,12 @@ void registerExportColmap(CLI::App* map_cmd) {
   cmd->add_option("MAP", a->in, "Map file")->required();
   cmd->add_option("OUT_DIR", a->out, "Model folder to write")->required();
   cmd->add_flag("--binary", a->binary, "Binary model (.bin) instead of text (.txt)");
-  cmd->callback([a] {
+  const auto db = addExportDatabaseOptions(cmd);
+  cmd->callback([a, db] {
     const Stopwatch t;
-    const ColmapModel model = mapToColmap(loadMap(a->in));
+    const SparseMap map = loadMap(a->in);
+    const ColmapModel model = mapToColmap(map);
+    if (db->path) writeExportDatabase(map, model, *db);
     if (a->binary) {
       writeColmapBinary(a->out, model);
     } else {
@@ -80,12 +83,12 @@ void registerFromColmap(CLI::App* map_cmd) {
       "from-colmap", "Build a semloc map from a COLMAP model (text or binary) and its images");
   cmd->add_option("MODEL_DIR", a->model, "COLMAP model folder (cameras, images, points3D)")
       ->required();
-  cmd->add_option("--images", a->images,
-                  "Image folder (the model's image names are relative to it)")
-      ->required();
+  auto* images = cmd->add_option("--images", a->images,
+                                 "Image folder (the model's image names are relative to it)");
   cmd->add_option("-o,--out", a->out, "Map file to write")->required();
   addPathOption(cmd, "--detections", a->detections,
                 "Detections JSON keyed by the model's image names (labels the map)");
+  const auto db = addColmapDatabaseOptions(cmd, images);
   auto finish = addExtractorOptions(cmd, a->o.extractor.name, a->o.extractor.dynamic_min,
                                     a->o.extractor.dynamic_max);
   cmd->add_option("--max-features", a->o.extractor.max_features,
@@ -98,12 +101,14 @@ void registerFromColmap(CLI::App* map_cmd) {
   cmd->add_option("--threads", a->o.threads, "Worker threads (0 = all cores)")
       ->capture_default_str();
   addSeedOption(cmd, {&a->o.vocabulary.seed}, "Seed of the vocabulary");
-  cmd->callback([a, finish] {
+  cmd->callback([a, finish, db] {
     finish();
     const Stopwatch t;
     const ColmapModel model = readColmapModel(a->model);
     std::optional<DetectionSet> dets;
     if (a->detections) dets = loadDetections(*a->detections);
+    if (db->path) return runFromColmapDatabase(model, *db, dets, a->out);
+    if (a->images.empty()) throw CLI::RequiredError("--images (or --database)");
     const ColmapImportResult r =
         mapFromColmap(model, a->images, a->o, dets, stageProgress("from-colmap"));
     saveMap(a->out, r.map);

@@ -16,6 +16,7 @@ struct RelposeArgs {
   std::vector<std::string> pair;
   RelposeJob job;
   std::function<void()> finish_model;
+  std::function<void()> finish_hloc;
   DetectorOptions detector;  // --detector
 
   RelposeArgs() { job.out_dir = "out/relpose"; }
@@ -93,6 +94,7 @@ void registerRelpose(CLI::App& app) {
                 "xfeat pre: the paper's pre-processing, one network pass per class on the masked "
                 "image, 1024 points per pass unless --max-features");
   args->finish_model = addModelOption(cmd, o.extractor.model, o.extractor.name, &o.matcher);
+  args->finish_hloc = addHlocOptions(cmd, job.hloc);
   cmd->add_option("--ransac-px", o.pose.threshold_px, "RANSAC threshold in pixels")
       ->capture_default_str();
   addSeedOption(cmd, {&o.matcher.seed, &o.pose.seed},
@@ -103,6 +105,7 @@ void registerRelpose(CLI::App& app) {
     if (args->pair.empty() && args->pairs_file.empty())
       throw CLI::RequiredError("--pairs or --pair");
     args->finish_model();
+    args->finish_hloc();
     runRelpose(*args);
   });
 }

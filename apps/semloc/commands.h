@@ -5,13 +5,16 @@
 #include <filesystem>
 #include <functional>
 #include <initializer_list>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "semloc/detection/detect_images.h"
+#include "semloc/map/colmap_db_map.h"
 #include "semloc/matching/matcher.h"
 #include "semloc/pipeline/class_passes.h"
+#include "semloc/pipeline/hloc_pairs.h"
 
 namespace semloc::cli {
 
@@ -82,5 +85,25 @@ std::function<void(size_t, size_t)> terminalProgress(const std::string& label);
 // The same per stage, progress(stage, done, total): one bar "prefix: stage done/total" per
 // stage (BuildProgress, DemoProgress).
 std::function<void(const std::string&, size_t, size_t)> stageProgress(const std::string& prefix);
+
+// hloc's matches for two-view pairs: --hloc-features FEATURES.h5 and --hloc-matches MATCHES.h5,
+// both or neither (`files` set when both are given; the check runs in the returned callback).
+std::function<void()> addHlocOptions(CLI::App* cmd, std::optional<semloc::HlocMatchFiles>& files,
+                                     const std::string& scope = "");
+
+// `map from-colmap --database DB [--database-normalization l1-root|l2]` (cmd_colmap_database.cpp):
+// the options (--images not needed with --database) and the import from the database.
+struct ColmapDatabaseArgs {
+  std::optional<std::filesystem::path> path;
+  semloc::ColmapDatabaseImportOptions options;
+};
+std::shared_ptr<ColmapDatabaseArgs> addColmapDatabaseOptions(CLI::App* cmd, CLI::Option* images);
+// `map export-colmap MAP OUT --database DB`: the options and the writing of the database.
+std::shared_ptr<ColmapDatabaseArgs> addExportDatabaseOptions(CLI::App* cmd);
+void writeExportDatabase(const semloc::SparseMap& map, const semloc::ColmapModel& model,
+                         const ColmapDatabaseArgs& db);
+void runFromColmapDatabase(const semloc::ColmapModel& model, const ColmapDatabaseArgs& db,
+                           const std::optional<semloc::DetectionSet>& detections,
+                           const std::string& out);
 
 }  // namespace semloc::cli

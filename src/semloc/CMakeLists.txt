@@ -130,6 +130,35 @@ else()
   target_compile_definitions(semloc_bag PUBLIC SEMLOC_HAVE_ROSBAG=0)
 endif()
 
+# hloc's features.h5 / matches.h5 (io/hloc_h5): Debian's libhdf5-dev, the C API only. Without it
+# io/ builds and the readers say what to install (SEMLOC_HAVE_HDF5=0).
+# Found by its header and library (Debian's serial build keeps both in an hdf5/serial folder).
+find_path(SEMLOC_HDF5_INCLUDE hdf5.h PATH_SUFFIXES hdf5/serial)
+find_library(SEMLOC_HDF5_LIB NAMES hdf5_serial hdf5 PATH_SUFFIXES hdf5/serial)
+if(SEMLOC_HDF5_INCLUDE AND SEMLOC_HDF5_LIB)
+  message(STATUS "semloc: HDF5 (hloc files) support on")
+  target_compile_definitions(semloc_io PUBLIC SEMLOC_HAVE_HDF5=1)
+  target_include_directories(semloc_io SYSTEM PUBLIC ${SEMLOC_HDF5_INCLUDE})
+  target_link_libraries(semloc_io PUBLIC ${SEMLOC_HDF5_LIB})
+else()
+  message(STATUS "semloc: HDF5 (hloc files) support off (libhdf5-dev not found)")
+  target_compile_definitions(semloc_io PUBLIC SEMLOC_HAVE_HDF5=0)
+endif()
+
+# COLMAP databases (io/colmap_database, `map from-colmap --database`): Debian's libsqlite3-dev.
+# Without it io/ builds and the reader says what to install (SEMLOC_HAVE_SQLITE3=0).
+find_path(SEMLOC_SQLITE3_INCLUDE sqlite3.h)
+find_library(SEMLOC_SQLITE3_LIB sqlite3)
+if(SEMLOC_SQLITE3_INCLUDE AND SEMLOC_SQLITE3_LIB)
+  message(STATUS "semloc: SQLite (COLMAP database) support on")
+  target_compile_definitions(semloc_io PUBLIC SEMLOC_HAVE_SQLITE3=1)
+  target_include_directories(semloc_io SYSTEM PUBLIC ${SEMLOC_SQLITE3_INCLUDE})
+  target_link_libraries(semloc_io PUBLIC ${SEMLOC_SQLITE3_LIB})
+else()
+  message(STATUS "semloc: SQLite (COLMAP database) support off (libsqlite3-dev not found)")
+  target_compile_definitions(semloc_io PUBLIC SEMLOC_HAVE_SQLITE3=0)
+endif()
+
 # Map file schema: generated code built as its own object library, without semloc's warnings.
 set(SEMLOC_PROTO_DIR ${CMAKE_CURRENT_BINARY_DIR}/proto)
 file(MAKE_DIRECTORY ${SEMLOC_PROTO_DIR}/semloc/map)

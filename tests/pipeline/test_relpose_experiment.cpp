@@ -7,8 +7,11 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "semloc/io/dataset.h"
+#include "semloc/io/hloc_h5.h"
+#include "semloc/io/image.h"
 #include "semloc/map/map_builder.h"
 #include "semloc/map/map_file.h"
 #include "semloc/map/sparse_map.h"
@@ -18,6 +21,7 @@
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
 #include "support/cli.h"
+#include "support/hloc_writer.h"
 #include "support/survey_near.h"
 #include "support/test_paths.h"
 #include "support/xfeat_model.h"
@@ -163,6 +167,84 @@ TEST(RelposeExperiment, LearnedRowsUseTheSamePairs) {
   EXPECT_EQ(t.row_names, (std::vector<std::string>{c + " baseline", c + " pre", c + " post",
                                                    "xfeat baseline", "xfeat pre", "xfeat post"}));
   EXPECT_EQ(t.cells[3][5].value, b->mean_matches);
+}
+
+// Writes semloc's own baseline features and matches of the experiment's pairs as hloc's files
+// (names relative to the dataset folder, as in hloc_pairs.txt).
+void writeOwnMatchesAsHloc(const RelposeExperiment& ex, const fs::path& features,
+                           const fs::path& matches) {
+  const SparseMap& map = fixture().map;
+  const fs::path data = fixture().dir / "data";
+  test::HlocWriter fw(features), mw(matches);
+  std::set<std::string> written;
+  const auto extractor = createExtractor(map.extractor);
+  for (const auto& p : ex.pairs) {
+    if (p.mode != "baseline" || p.map_frame.empty()) continue;
+    TwoViewImage q, r;
+    q.gray = loadGray(data / p.sequence / p.query);
+    r.gray = loadGray(data / kMapSequenceName / p.map_frame);
+    q.camera = r.camera = map.camera;
+    const Features qf = extractor->extract(q.gray, cv::Mat());
+    Features rf;
+    if (map.keep == "all") {
+      rf.keypoints = map.frames[p.map_frame_index].keypoints;
+      rf.descriptors = map.frames[p.map_frame_index].descriptors;
+      rf.norm = map.descriptor_norm;
+    } else {
+      rf = extractor->extract(r.gray, cv::Mat());
+    }
+    q.unmasked = &qf;
+    r.unmasked = &rf;
+    TwoViewOptions o;
+    o.extractor = map.extractor;
+    const TwoViewResult res = runTwoView(q, r, map.classes, o);
+    const std::string qn = p.sequence + "/" + p.query, rn = kMapSequenceName + ("/" + p.map_frame);
+    for (const auto& [name, f] : {std::pair{qn, &res.features0}, std::pair{rn, &res.features1}}) {
+      if (!written.insert(name).second) continue;
+      std::vector<cv::Point2f> pts;
+      for (const auto& k : f->keypoints) pts.push_back(k.pt);
+      fw.features(name, pts, {q.gray.cols, q.gray.rows});
+    }
+    std::vector<int> m0(res.features0.size(), -1);
+    for (const auto& m : res.matches) m0[m.queryIdx] = m.trainIdx;
+    mw.matches(qn, rn, m0);
+  }
+}
+
+// hloc's files holding semloc's own matches reproduce semloc's baseline and post exactly.
+TEST(RelposeExperiment, HlocMatchesReproduceSemlocsOwnPairs) {
+  if (!hlocSupport()) GTEST_SKIP() << "built without HDF5 (scripts/dev installs libhdf5-dev)";
+  test::TempDir tmp;
+  RelposeExperimentOptions o;
+  o.threads = 2;
+  o.modes = {TwoViewMode::kBaseline, TwoViewMode::kPost};
+  const RelposeExperiment own = runRelposeExperiment(fixture().map, fixture().dir / "data", o);
+  writeOwnMatchesAsHloc(own, tmp / "features.h5", tmp / "matches.h5");
+  o.hloc = HlocMatchFiles{tmp / "features.h5", tmp / "matches.h5"};
+  const RelposeExperiment ext = runRelposeExperiment(fixture().map, fixture().dir / "data", o);
+  ASSERT_EQ(ext.pairs.size(), own.pairs.size());
+  int with_matches = 0;
+  for (size_t i = 0; i < ext.pairs.size(); ++i) {
+    const auto &a = own.pairs[i], &b = ext.pairs[i];
+    EXPECT_EQ(a.map_frame, b.map_frame);
+    EXPECT_EQ(a.matches, b.matches) << i;
+    EXPECT_EQ(a.inliers, b.inliers) << i;
+    EXPECT_EQ(a.eval.estimated, b.eval.estimated) << i;
+    EXPECT_NEAR(a.eval.rotation_deg, b.eval.rotation_deg, 1e-9) << i;
+    with_matches += a.matches > 0;
+  }
+  EXPECT_GT(with_matches, 0);
+  EXPECT_EQ(ext.settings["matches"]["source"], "hloc");
+  // hloc_pairs.txt: one line per query frame with a retrieved map frame.
+  writeRelposeTables(own, tmp / "tables");
+  const std::string pairs = readFile(tmp / "tables" / "hloc_pairs.txt");
+  EXPECT_EQ(static_cast<size_t>(std::count(pairs.begin(), pairs.end(), '\n')),
+            own.pairs.size() / 2);
+  EXPECT_NE(pairs.find("td_yaw/gray/"), std::string::npos);
+  EXPECT_NE(pairs.find(" map_survey/gray/"), std::string::npos);
+  // pre and the pair extractor are refused with hloc's matches.
+  o.modes = {TwoViewMode::kPre};
+  EXPECT_THROW(runRelposeExperiment(fixture().map, fixture().dir / "data", o), OptionError);
 }
 
 TEST(RelposeExperiment, FilesCommandLineAndBadInput) {

@@ -354,6 +354,8 @@ std::string formatPoints(const ColmapModel& m) {
 
 }  // namespace
 
+int colmapModelId(const std::string& model) { return modelId(model); }
+
 int colmapModelParams(const std::string& model) {
   const int id = modelId(model);
   if (id < 0) throw InputError("unknown COLMAP camera model '" + model + "'");

@@ -59,6 +59,8 @@ struct ColmapModel {
 // Number of parameters of a COLMAP camera model by name (every model of COLMAP 3.8); throws
 // InputError for an unknown name.
 int colmapModelParams(const std::string& model);
+// COLMAP's id of a camera model by name (PINHOLE = 1, ...); -1 for an unknown name.
+int colmapModelId(const std::string& model);
 
 // Reads a model folder: the text model (cameras.txt, images.txt, points3D.txt) when cameras.txt
 // is there, else the binary one (cameras.bin, images.bin, points3D.bin). Throws InputError naming

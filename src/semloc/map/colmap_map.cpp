@@ -73,10 +73,7 @@ nlohmann::json ColmapImportStats::toJson() const {
           {"median_distance_px", median_distance_px}};
 }
 
-namespace {
-
-// The model's one camera (several cameras are accepted when their parameters are equal).
-Camera modelCamera(const ColmapModel& model, const std::string& source) {
+Camera colmapModelCamera(const ColmapModel& model, const std::string& source) {
   if (model.cameras.empty()) throw InputError(source + ": the model has no camera");
   const ColmapCamera& first = model.cameras.begin()->second;
   for (const auto& [id, c] : model.cameras)
@@ -87,7 +84,7 @@ Camera modelCamera(const ColmapModel& model, const std::string& source) {
   return cameraFromColmap(first, source);
 }
 
-int64_t stemTimestamp(const std::string& name, uint32_t id) {
+int64_t colmapImageTimestamp(const std::string& name, uint32_t id) {
   const std::string stem = fs::path(name).stem().string();
   int64_t t = 0;
   const auto r = std::from_chars(stem.data(), stem.data() + stem.size(), t);
@@ -96,11 +93,13 @@ int64_t stemTimestamp(const std::string& name, uint32_t id) {
   return t;
 }
 
+namespace {
+
 // The mapping sequence of the model's images (in image id order) and their poses.
 MapSequence modelSequence(const ColmapModel& model, const fs::path& images_dir,
                           const std::string& source) {
   MapSequence seq;
-  seq.camera = modelCamera(model, source);
+  seq.camera = colmapModelCamera(model, source);
   seq.camera_source = source;
   for (const auto& [id, im] : model.images) {
     SequenceImage s;
@@ -109,7 +108,7 @@ MapSequence modelSequence(const ColmapModel& model, const fs::path& images_dir,
     if (!fs::is_regular_file(s.path))
       throw InputError(s.path.string() + ": missing image (image " + std::to_string(id) + " of " +
                        source + ")");
-    s.timestamp_ns = stemTimestamp(im.name, id);
+    s.timestamp_ns = colmapImageTimestamp(im.name, id);
     s.T_world_cam = makeRigid(im.q_cam_world.normalized(), im.t_cam_world).inverse();
     seq.images.push_back(std::move(s));
   }

@@ -58,4 +58,10 @@ ColmapImportResult mapFromColmap(const ColmapModel& model, const std::filesystem
                                  const std::optional<DetectionSet>& detections = std::nullopt,
                                  const BuildProgress& progress = {});
 
+// The model's one camera (several cameras are accepted when their parameters are equal); throws
+// InputError naming `source` otherwise or for an unsupported camera model.
+Camera colmapModelCamera(const ColmapModel& model, const std::string& source);
+// A frame's timestamp: the image name's numeric file stem, else the image id.
+int64_t colmapImageTimestamp(const std::string& name, uint32_t id);
+
 }  // namespace semloc

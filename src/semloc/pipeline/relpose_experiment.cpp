@@ -100,6 +100,13 @@ void RelposeExperimentOptions::Check() const {
   o.extractor = {};
   o.Check();
   if (pair_extractor) pair_extractor->Check();
+  if (hloc) {
+    require(!pair_extractor, "relpose experiment: hloc's matches replace the pair extractor");
+    for (auto m : modes)
+      require(m != TwoViewMode::kPre,
+              "relpose experiment: mode 'pre' extracts semloc's own features inside the boxes; "
+              "hloc's matches run in baseline and post");
+  }
 }
 
 nlohmann::json RelposeModeStats::toJson() const {
@@ -236,9 +243,10 @@ TwoViewImage mapFrameImage(const SparseMap& map, const ExperimentData& d, int f,
 // One pair in one mode: the two-view pipeline and its evaluation against the true pose.
 void runPairMode(const ExtractorOptions& extractor, const SparseMap& map, const TwoViewImage& query,
                  const TwoViewImage& ref, const Rigid3& T_ref_query, TwoViewOptions o,
-                 RelposeExperimentPair& p) {
+                 const ExternalMatches* external, RelposeExperimentPair& p) {
   o.extractor = extractor;
-  const TwoViewResult r = runTwoView(query, ref, map.classes, o);
+  const TwoViewResult r = external ? runTwoViewExternal(query, ref, *external, map.classes, o)
+                                   : runTwoView(query, ref, map.classes, o);
   p.keypoints_query = static_cast<int>(r.features0.size());
   p.keypoints_map = static_cast<int>(r.features1.size());
   p.matches = static_cast<int>(r.matches.size());
@@ -253,8 +261,8 @@ void runPairMode(const ExtractorOptions& extractor, const SparseMap& map, const 
 // One query frame: retrieval of its best map frame (timed), then every mode on that pair.
 // `pairs` are the query's records, one per mode. Returns the retrieval milliseconds.
 double runQuery(const SparseMap& map, const ExperimentData& d, const QueryJob& job,
-                const RelposeExperimentOptions& options, const std::vector<std::string>& modes,
-                RelposeExperimentPair* pairs) {
+                const RelposeExperimentOptions& options, const HlocPairSource* hloc,
+                const std::vector<std::string>& modes, RelposeExperimentPair* pairs) {
   const SequenceData& seq = d.seqs[job.seq];
   const SequenceFrame& qf = seq.frames[job.frame];
   const Stopwatch retrieval;
@@ -288,6 +296,10 @@ double runQuery(const SparseMap& map, const ExperimentData& d, const QueryJob& j
   }
   const SequenceFrame& sf = d.survey.frames[d.survey_of_frame.at(static_cast<size_t>(f))];
   const Rigid3 T_ref_query = relativePose(*qf.T_world_cam, *sf.T_world_cam);
+  std::optional<ExternalMatches> external;
+  if (hloc)
+    external = hloc->pair(seq.name + "/" + qf.key, std::string(kMapSequenceName) + "/" + sf.key,
+                          query.gray.size(), ref.gray.size());
   for (size_t m = 0; m < modes.size(); ++m) {
     RelposeExperimentPair& p = pairs[m];
     p.map_frame = map.frames[f].name;
@@ -296,7 +308,7 @@ double runQuery(const SparseMap& map, const ExperimentData& d, const QueryJob& j
     p.baseline_m = T_ref_query.translation().norm();
     TwoViewOptions o = options.two_view;
     o.mode = options.modes[m];
-    runPairMode(extractor, map, query, ref, T_ref_query, o, p);
+    runPairMode(extractor, map, query, ref, T_ref_query, o, external ? &*external : nullptr, p);
   }
   return ms;
 }
@@ -330,6 +342,10 @@ nlohmann::json experimentSettings(const SparseMap& map, const RelposeExperimentO
                       {"max_frames", options.max_frames},
                       {"query_frames", query_frames},
                       {"map_frames", map.frames.size()}};
+  if (options.hloc)
+    j["matches"] = {{"source", "hloc"},
+                    {"features", options.hloc->features.string()},
+                    {"matches", options.hloc->matches.string()}};
   if (options.pair_extractor) {
     j["pair_extractor"] = options.pair_extractor->toJson();
     j["matcher_mutual"] = options.two_view.matcher.mutual;
@@ -365,6 +381,8 @@ RelposeExperiment runRelposeExperiment(const SparseMap& map, const fs::path& dat
   for (auto m : options.modes) ex.modes.push_back(twoViewModeName(m));
   const ExperimentData data = readExperimentData(map, dataset_dir, options, semantic);
   ex.sequences = data.names;
+  std::optional<HlocPairSource> hloc;
+  if (options.hloc) hloc.emplace(*options.hloc);
 
   const size_t n_modes = options.modes.size(), n_jobs = data.jobs.size();
   ex.pairs.resize(n_jobs * n_modes);
@@ -372,7 +390,8 @@ RelposeExperiment runRelposeExperiment(const SparseMap& map, const fs::path& dat
   std::atomic<size_t> done{0};
   std::mutex progress_mutex;
   forEachJob(n_jobs, options.threads, [&](size_t j) {
-    ms_retrieval[j] = runQuery(map, data, data.jobs[j], options, ex.modes, &ex.pairs[j * n_modes]);
+    ms_retrieval[j] = runQuery(map, data, data.jobs[j], options, hloc ? &*hloc : nullptr, ex.modes,
+                               &ex.pairs[j * n_modes]);
     const size_t d = ++done;
     if (progress) {
       std::lock_guard<std::mutex> lock(progress_mutex);
@@ -489,12 +508,22 @@ std::string RelposeExperiment::pairsCsv() const {
   return o.str();
 }
 
+std::string RelposeExperiment::hlocPairs() const {
+  std::ostringstream o;
+  const std::string first_mode = modes.empty() ? "" : modes.front();
+  for (const auto& p : pairs)
+    if (p.mode == first_mode && !p.map_frame.empty())
+      o << p.sequence << '/' << p.query << ' ' << kMapSequenceName << '/' << p.map_frame << '\n';
+  return o.str();
+}
+
 void writeRelposeTables(const RelposeExperiment& experiment, const fs::path& dir) {
   fs::create_directories(dir);
   writeFileAtomic(dir / "relpose.md", experiment.toMarkdown());
   writeFileAtomic(dir / "relpose.csv", experiment.toCsv());
   writeFileAtomic(dir / "relpose.json", experiment.toJson().dump(2) + "\n");
   writeFileAtomic(dir / "relpose_pairs.csv", experiment.pairsCsv());
+  writeFileAtomic(dir / "hloc_pairs.txt", experiment.hlocPairs());
 }
 
 }  // namespace semloc

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "semloc/map/sparse_map.h"
+#include "semloc/pipeline/hloc_pairs.h"
 #include "semloc/pipeline/two_view.h"
 #include "semloc/report/table.h"
 
@@ -31,6 +32,11 @@ struct RelposeExperimentOptions {
   // two_view.matcher = MatcherOptions::mutualNearest()). Retrieval still uses the map's extractor
   // and vocabulary, so the query-map pairs are those of the map's own experiment.
   std::optional<ExtractorOptions> pair_extractor;
+  // hloc's features.h5 / matches.h5 as the pairs' matches (runTwoViewExternal; modes baseline
+  // and post only, no pair_extractor). hloc's image names are relative to the dataset folder
+  // (<sequence>/gray/<ts>.png, map_survey/gray/<ts>.png), as in hloc_pairs.txt, which
+  // writeRelposeTables writes for hloc's matcher. Retrieval still uses the map's extractor.
+  std::optional<HlocMatchFiles> hloc;
 
   void Check() const;  // throws OptionError
 };
@@ -104,6 +110,9 @@ struct RelposeExperiment {
   std::string toMarkdown() const;
   std::string toCsv() const;     // the tables in long format (tablesToLongCsv)
   std::string pairsCsv() const;  // one row per pair and mode (no timings)
+  // The query-map pairs as hloc's pairs file: "<sequence>/<query key> map_survey/<map frame>"
+  // per query frame with a retrieved map frame (names relative to the dataset folder).
+  std::string hlocPairs() const;
 };
 
 // progress(done, total) over query frames, called from one thread at a time.
@@ -116,7 +125,8 @@ RelposeExperiment runRelposeExperiment(const SparseMap& map,
                                        const RelposeExperimentOptions& options = {},
                                        const RelposeProgress& progress = {});
 
-// Writes relpose.md, relpose.csv (tables, long format), relpose.json and relpose_pairs.csv into
+// Writes relpose.md, relpose.csv (tables, long format), relpose.json, relpose_pairs.csv and
+// hloc_pairs.txt into
 // `dir` (created when missing), atomically.
 void writeRelposeTables(const RelposeExperiment& experiment, const std::filesystem::path& dir);
 

@@ -110,6 +110,7 @@ nlohmann::json RelposeSummary::toJson() const {
   nlohmann::json j = {
       {"mode", mode},
       {"camera", camera_source},
+      {"matches_source", matches_source},
       {"pairs", records.size()},
       {"estimated", estimated},
       {"estimated_rate", records.empty() ? 0.0 : double(estimated) / records.size()},
@@ -129,6 +130,7 @@ std::string RelposeSummary::toText() const {
   o << std::fixed << std::setprecision(3);
   o << "mode: " << mode << "\n";
   o << "camera: " << camera_source << "\n";
+  o << "matches: " << matches_source << "\n";
   o << "pairs: " << records.size() << "  estimated: " << estimated << "\n";
   o << "mean matches: " << std::setprecision(1) << mean_matches
     << "  mean inliers: " << mean_inliers << "\n";
@@ -315,6 +317,10 @@ void summarizeRecords(RelposeSummary& summary) {
 RelposeSummary runRelposeJob(const RelposeJob& job,
                              const std::function<void(size_t, size_t)>& progress) {
   job.options.Check();
+  if (job.hloc && job.options.mode == TwoViewMode::kPre)
+    throw OptionError(
+        "relpose: mode 'pre' extracts semloc's own features inside the boxes; "
+        "hloc's matches run in baseline or post");
   if (job.pairs.empty()) throw InputError("relpose: no pairs given");
   std::error_code ec;
   if (!fs::is_directory(job.images_dir, ec))
@@ -323,14 +329,23 @@ RelposeSummary runRelposeJob(const RelposeJob& job,
   std::optional<PoseLookup> poses;
   if (job.poses) poses.emplace(pairPoses(*job.poses, job.images_dir));
 
+  std::optional<HlocPairSource> hloc;
+  if (job.hloc) hloc.emplace(*job.hloc);
+
   RelposeSummary summary;
   summary.mode = twoViewModeName(job.options.mode);
+  summary.matches_source =
+      job.hloc ? "hloc " + job.hloc->features.string() + " " + job.hloc->matches.string()
+               : "semloc " + job.options.extractor.name;
   PairImages images(job, det, summary);
   size_t done = 0;
   for (const auto& [name_a, name_b] : job.pairs) {
     const TwoViewImage a = images.load(name_a);
     const TwoViewImage& b = images.load(name_b);
-    const TwoViewResult res = runTwoView(a, b, det.classes, job.options);
+    const TwoViewResult res =
+        hloc ? runTwoViewExternal(a, b, hloc->pair(name_a, name_b, a.gray.size(), b.gray.size()),
+                                  det.classes, job.options)
+             : runTwoView(a, b, det.classes, job.options);
     RelposePairRecord rec = pairRecord(name_a, name_b, res);
     if (poses) {
       const auto Ta = poses->find(name_a), Tb = poses->find(name_b);

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "semloc/pipeline/hloc_pairs.h"
 #include "semloc/pipeline/relpose_stats.h"
 #include "semloc/pipeline/two_view.h"
 
@@ -23,6 +24,9 @@ struct RelposeJob {
   std::optional<std::filesystem::path> camera;   // camera file; else found beside the images
   std::optional<std::filesystem::path> classes;  // class set JSON; else the detections' own
   TwoViewOptions options;
+  // hloc's features.h5 / matches.h5 for the pairs (names as in the pairs list): their matches
+  // instead of semloc's extraction and matching, in mode baseline or post (runTwoViewExternal).
+  std::optional<HlocMatchFiles> hloc;
   std::filesystem::path out_dir;
   bool draw = false;  // write <out>/draw/<a>__<b>.png per pair
 };
@@ -41,7 +45,8 @@ struct RelposePairRecord {
 
 struct RelposeSummary {
   std::string mode;
-  std::string camera_source;  // file used, or "assumed (...)"
+  std::string camera_source;   // file used, or "assumed (...)"
+  std::string matches_source;  // "semloc" or "hloc FEATURES MATCHES"
   std::vector<RelposePairRecord> records;
   double mean_matches = 0, mean_inliers = 0;
   int estimated = 0;

@@ -156,6 +156,35 @@ TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const Cla
   return r;
 }
 
+TwoViewResult runTwoViewExternal(const TwoViewImage& a, const TwoViewImage& b,
+                                 const ExternalMatches& external, const ClassSet& classes,
+                                 const TwoViewOptions& options) {
+  options.Check();
+  if (options.mode == TwoViewMode::kPre)
+    throw OptionError(
+        "two-view mode 'pre' detects features inside the boxes with semloc's extractor; "
+        "external matches run in 'baseline' or 'post'");
+  const int n0 = static_cast<int>(external.keypoints0.size());
+  const int n1 = static_cast<int>(external.keypoints1.size());
+  for (const auto& m : external.matches)
+    require(m.queryIdx >= 0 && m.queryIdx < n0 && m.trainIdx >= 0 && m.trainIdx < n1,
+            "external match out of range");
+  const LabelSet class_filter = options.static_only ? classes.staticMask() : classes.allMask();
+  TwoViewResult r;
+  Stopwatch timer;
+  r.features0.keypoints = external.keypoints0;
+  r.features1.keypoints = external.keypoints1;
+  r.labels0 = labelKeypoints(r.features0.keypoints, a.detections, class_filter);
+  r.labels1 = labelKeypoints(r.features1.keypoints, b.detections, class_filter);
+  r.matches = options.mode == TwoViewMode::kPost
+                  ? filterClassConsistent(external.matches, r.labels0, r.labels1)
+                  : external.matches;
+  timer.lapMs();
+  twoViewPose(a, b, options, r);
+  r.ms_pose = timer.ms();
+  return r;
+}
+
 TwoViewEvaluation evaluateTwoView(const TwoViewResult& result, const Camera& camera_b,
                                   const Rigid3& T_c1_c0, const TwoViewOptions& options) {
   TwoViewEvaluation e;

@@ -69,6 +69,22 @@ struct TwoViewResult {
 TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const ClassSet& classes,
                          const TwoViewOptions& options);
 
+// Keypoints and matches made by another tool (hloc's SuperPoint+SuperGlue, say) for one pair:
+// keypoints in pixels of the images as given (OpenCV's convention, (0, 0) the centre of the
+// top-left pixel), matches with queryIdx -> keypoints0 and trainIdx -> keypoints1.
+struct ExternalMatches {
+  std::vector<cv::KeyPoint> keypoints0, keypoints1;
+  std::vector<cv::DMatch> matches;
+};
+
+// The pair's pose from external matches: baseline keeps them all, post keeps the
+// class-consistent ones (each keypoint labelled from its image's detections, as runTwoView
+// labels its own features); pre, which detects inside the boxes, needs semloc's own features
+// and throws OptionError. No extraction or matching is done (ms_features, ms_matching: 0).
+TwoViewResult runTwoViewExternal(const TwoViewImage& a, const TwoViewImage& b,
+                                 const ExternalMatches& external, const ClassSet& classes,
+                                 const TwoViewOptions& options);
+
 // Errors of a result against the true relative pose T_c1_c0 (camera a -> camera b).
 struct TwoViewEvaluation {
   bool estimated = false;
