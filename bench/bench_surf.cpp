@@ -3,10 +3,8 @@
 // Times are the calling thread's CPU time (CLOCK_THREAD_CPUTIME_ID), which a busy shared machine
 // disturbs much less than wall time; the wall-time medians are printed after the table.
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <filesystem>
 #include <functional>
 #include <opencv2/core.hpp>
@@ -15,37 +13,13 @@
 #include <string>
 #include <vector>
 
+#include "bench_timing.h"
 #include "semloc/features/surf/surf.h"
 
 namespace {
 
-struct Timing {
-  double ms = 0;       // median thread CPU time
-  double wall_ms = 0;  // median wall time
-  size_t keypoints = 0;
-};
-
-double cpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
-
-Timing medianTime(int runs, const std::function<size_t()>& f) {
-  std::vector<double> t, w;
-  size_t n = f();  // warm-up (first-call allocations)
-  for (int r = 0; r < runs; ++r) {
-    const double c0 = cpuMs();
-    const auto a = std::chrono::steady_clock::now();
-    n = f();
-    const auto b = std::chrono::steady_clock::now();
-    t.push_back(cpuMs() - c0);
-    w.push_back(std::chrono::duration<double, std::milli>(b - a).count());
-  }
-  std::sort(t.begin(), t.end());
-  std::sort(w.begin(), w.end());
-  return {t[t.size() / 2], w[w.size() / 2], n};
-}
+using semloc::bench::medianTime;
+using semloc::bench::Timing;
 
 size_t runSurf(const semloc::surf::SurfOptions& o, const cv::Mat& gray, const cv::Mat& mask) {
   auto surf = semloc::surf::SurfFeature2D::create(o);
@@ -187,7 +161,7 @@ int main(int argc, char** argv) {
       const Timing d = add(tag + "detect only", [&] { return detectOnly(fixed, gray, m.mask); });
       const Timing u =
           add(tag + "upright detect only", [&] { return detectOnly(upright, gray, m.mask); });
-      mr.share = static_cast<double>(d.keypoints) / static_cast<double>(det.keypoints);
+      mr.share = static_cast<double>(d.count) / static_cast<double>(det.count);
       mr.detect = d.ms / det.ms;
       mr.upright = u.ms / up.ms;
       mr.full = f.ms / full.ms;
@@ -201,7 +175,7 @@ int main(int argc, char** argv) {
       return kps.size();
     });
     for (const auto& r : rows)
-      std::printf("| %s | %s | %zu | %.1f | %.1f |\n", name.c_str(), r.label.c_str(), r.t.keypoints,
+      std::printf("| %s | %s | %zu | %.1f | %.1f |\n", name.c_str(), r.label.c_str(), r.t.count,
                   r.t.ms, r.t.wall_ms);
     std::printf("| %s | SURF / SIFT (CPU) | | %.2f | |\n", name.c_str(), full.ms / sift.ms);
   }

@@ -5,10 +5,8 @@
 // Times are medians of RUNS runs of the calling thread's CPU time (CLOCK_THREAD_CPUTIME_ID; the
 // network runs on that thread alone, threads = 1) and of wall time.
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <filesystem>
 #include <functional>
 #include <opencv2/imgcodecs.hpp>
@@ -16,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_timing.h"
 #include "semloc/features/surf/surf_extractor.h"
 #include "semloc/features/xfeat/xfeat_extractor.h"
 #include "semloc/matching/matcher.h"
@@ -24,32 +23,8 @@ namespace {
 
 using namespace semloc;
 
-struct Timing {
-  double ms = 0, wall_ms = 0;
-  size_t count = 0;
-};
-
-double cpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
-
-Timing medianTime(int runs, const std::function<size_t()>& f) {
-  std::vector<double> t, w;
-  size_t n = f();  // warm-up
-  for (int r = 0; r < runs; ++r) {
-    const double c0 = cpuMs();
-    const auto a = std::chrono::steady_clock::now();
-    n = f();
-    const auto b = std::chrono::steady_clock::now();
-    t.push_back(cpuMs() - c0);
-    w.push_back(std::chrono::duration<double, std::milli>(b - a).count());
-  }
-  std::sort(t.begin(), t.end());
-  std::sort(w.begin(), w.end());
-  return {t[t.size() / 2], w[w.size() / 2], n};
-}
+using semloc::bench::medianTime;
+using semloc::bench::Timing;
 
 void row(const std::string& image, const std::string& what, const Timing& t, double surf_ms) {
   std::printf("| %s | %s | %zu | %.1f | %.1f | %s |\n", image.c_str(), what.c_str(), t.count, t.ms,
