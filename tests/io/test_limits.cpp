@@ -14,6 +14,7 @@
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
 #include "support/cli.h"
+#include "support/input_error.h"
 #include "support/test_paths.h"
 
 namespace semloc {
@@ -21,14 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string messageOf(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::inputErrorMessage;
 
 // A PNG signature and IHDR chunk for a width x height image (no pixel data).
 std::string pngHeader(uint32_t width, uint32_t height) {
@@ -44,7 +38,7 @@ TEST(Limits, AFileLargerThanOneGibIsRefusedBeforeReading) {
   const fs::path big = tmp / "big.map";
   { std::ofstream(big).put('x'); }
   fs::resize_file(big, (uintmax_t{1} << 30) + 1);  // 1 GiB + 1 byte, sparse: no disk used
-  const std::string what = messageOf([&] { readFile(big); });
+  const std::string what = inputErrorMessage([&] { readFile(big); });
   EXPECT_NE(what.find("big.map"), std::string::npos) << what;
   EXPECT_NE(what.find("1 GiB"), std::string::npos) << what;
   const auto r = test::runCli("map info " + big.string());
@@ -71,17 +65,18 @@ TEST(Limits, AnImageBeyondTheLimitIsRefusedBeforeDecoding) {
   test::TempDir tmp;
   const fs::path png = tmp / "huge.png";
   writeFileAtomic(png, pngHeader(20000, 20000));  // 400 Mpx, no pixel data
-  const std::string what = messageOf([&] { loadGray(png); });
+  const std::string what = inputErrorMessage([&] { loadGray(png); });
   EXPECT_NE(what.find("huge.png: 20000x20000 image, more than the largest"), std::string::npos)
       << what;
   writeFileAtomic(png, pngHeader(8192, 8192));  // at the limit: the decoder decides (corrupt)
-  EXPECT_NE(messageOf([&] { loadGray(png); }).find("not a readable image"), std::string::npos);
+  EXPECT_NE(inputErrorMessage([&] { loadGray(png); }).find("not a readable image"),
+            std::string::npos);
 }
 
 TEST(Limits, ASequenceWithoutFramesIsRefused) {
   test::TempDir tmp;
   writeFileAtomic(tmp / "seq" / "gray.txt", "# timestamp filename\n");
-  const std::string what = messageOf([&] { readSequence(tmp / "seq"); });
+  const std::string what = inputErrorMessage([&] { readSequence(tmp / "seq"); });
   EXPECT_NE(what.find("gray.txt: no images listed"), std::string::npos) << what;
 }
 

@@ -19,6 +19,7 @@
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
 #include "semloc/util/json_number.h"
+#include "support/input_error.h"
 #include "support/test_paths.h"
 
 namespace semloc {
@@ -26,19 +27,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The InputError's message, or "" when fn does not throw one.
-std::string messageOf(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::inputErrorMessage;
 
 #define EXPECT_INPUT_ERROR(call, text)                                      \
   do {                                                                      \
-    const std::string what_ = messageOf([&] { (void)(call); });             \
+    const std::string what_ = inputErrorMessage([&] { (void)(call); });     \
     EXPECT_NE(what_.find(text), std::string::npos) << "message: " << what_; \
   } while (0)
 
