@@ -55,8 +55,8 @@ Scored scoreHypothesis(const Camera& camera, const Rigid3& T,
   return s;
 }
 
-bool mostlyMovable(const Scored& s, double max_share) {
-  return max_share < 1 && s.inliers > 0 && s.movable > max_share * s.inliers;
+double movableShare(const Scored& s) {
+  return s.inliers ? static_cast<double>(s.movable) / s.inliers : 0.0;
 }
 
 bool uniformTrust(const WeightedCorrespondences& w) {
@@ -137,7 +137,7 @@ WeightedPoseResult estimateAbsolutePoseWeighted(const std::vector<Eigen::Vector2
       continue;
     const Scored s =
         scoreHypothesis(camera, T, pixels, points_world, trust, options.inlier_px, nullptr);
-    if (mostlyMovable(s, weighted.max_movable_share)) {
+    if (mostlyMovable(movableShare(s), weighted.max_movable_share)) {
       ++out.rejected;
       continue;
     }
@@ -158,9 +158,8 @@ WeightedPoseResult estimateAbsolutePoseWeighted(const std::vector<Eigen::Vector2
                                              options.inlier_px, &best.inliers);
   best.num_inliers = final_score.inliers;
   out.score = final_score.score;
-  out.movable_share =
-      final_score.inliers ? static_cast<double>(final_score.movable) / final_score.inliers : 0;
-  if (best.num_inliers < 4 || mostlyMovable(final_score, weighted.max_movable_share)) {
+  out.movable_share = movableShare(final_score);
+  if (best.num_inliers < 4 || mostlyMovable(out.movable_share, weighted.max_movable_share)) {
     best.num_inliers = 0;
     best.inliers.assign(n, 0);
     return out;

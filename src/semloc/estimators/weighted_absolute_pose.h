@@ -24,6 +24,12 @@ struct WeightedPoseOptions {
   void Check() const;  // throws OptionError
 };
 
+// The negative-evidence rule: a pose whose support is more than max_movable_share movable
+// (never when max_movable_share is 1, "off").
+inline bool mostlyMovable(double movable_share, double max_movable_share) {
+  return max_movable_share < 1 && movable_share > max_movable_share;
+}
+
 struct WeightedPoseResult {
   AbsolutePoseResult pose;
   double score = 0;          // sum of the inliers' weights

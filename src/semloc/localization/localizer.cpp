@@ -131,9 +131,10 @@ double Localizer::localizeAttempt(const QueryFeatures& query, const ModeStrategy
     addPoseTimes(pose, r.ms);
   }
   if (options_.keep_matches) pictureMatches(ctx, matched, r);
-  return r.inliers ? movableSupportShare(map_, query, corrs, impl_->classes, r.T_world_cam,
-                                         options_.ransac.inlier_px)
-                   : 0.0;
+  // Only the fallback's choice reads the share, and only with negative evidence on.
+  if (!impl_->second || options_.prior.max_movable_share >= 1 || !r.inliers) return 0.0;
+  return movableSupportShare(map_, query, corrs, impl_->classes, r.T_world_cam,
+                             options_.ransac.inlier_px);
 }
 
 void Localizer::secondAttempt(const QueryFeatures& query, uint64_t seed, double first_movable,
@@ -152,8 +153,8 @@ void Localizer::secondAttempt(const QueryFeatures& query, uint64_t seed, double 
   // Negative evidence applies to both poses: one mostly supported by movable objects is not
   // taken over the other.
   const double max_share = options_.prior.max_movable_share;
-  const bool first_ok = max_share >= 1 || first_movable <= max_share;
-  const bool second_ok = max_share >= 1 || second_movable <= max_share;
+  const bool first_ok = !mostlyMovable(first_movable, max_share);
+  const bool second_ok = !mostlyMovable(second_movable, max_share);
   if (second_ok && (second.inliers > r.inliers || !first_ok)) r = std::move(second);
   r.ms = times;
 }

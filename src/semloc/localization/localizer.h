@@ -45,7 +45,8 @@ class Localizer {
 
  private:
   // Retrieval, matching and pose of one strategy on the query's features, into r. Returns the
-  // share of the pose's support that is movable (movableSupportShare; 0 without a pose).
+  // share of the pose's support that is movable (movableSupportShare) when the fallback's
+  // negative evidence needs it, else 0.
   double localizeAttempt(const QueryFeatures& query, const ModeStrategy& mode, uint64_t seed,
                          LocalizationResult& r) const;
   // semantic-fallback: the baseline's attempt on the same features; its result replaces r when
