@@ -64,7 +64,8 @@ void keepStrongest(Features& f, int cap) {
   f = std::move(out);
 }
 
-// Appends `more` (of class `class_id`) to `all`.
+}  // namespace
+
 void appendPass(const Features& more, int class_id, Features& all, std::vector<LabelSet>& labels) {
   all.norm = more.norm;
   if (all.descriptors.rows == 0)
@@ -74,8 +75,6 @@ void appendPass(const Features& more, int class_id, Features& all, std::vector<L
   all.keypoints.insert(all.keypoints.end(), more.keypoints.begin(), more.keypoints.end());
   labels.insert(labels.end(), more.size(), LabelSet::of(class_id));
 }
-
-}  // namespace
 
 Features extractPerClass(const cv::Mat& gray, const std::vector<Detection>& detections,
                          const LabelSet& classes, const ExtractorOptions& extractor_options,

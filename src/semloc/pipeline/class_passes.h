@@ -35,6 +35,10 @@ struct PassBudget {
 PassBudget classPassBudget(const ExtractorOptions& extractor, PrePasses passes, double area_share,
                            int fixed);
 
+// Appends one pass's features `more` (of class `class_id`) to `all`, and as many labels of
+// that class to `labels`.
+void appendPass(const Features& more, int class_id, Features& all, std::vector<LabelSet>& labels);
+
 // Features of one image detected class by class: one pass of `extractor_options` per class of
 // `classes` with a box in `detections`, inside that class's boxes, within the pass's budget
 // (the strongest responses kept), each keypoint labelled with its pass's class only. Passes in

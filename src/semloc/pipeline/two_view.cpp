@@ -65,14 +65,7 @@ void perClassFeatures(const TwoViewImage& img, const FeatureExtractor& extractor
   for (const int c : class_filter.ids()) {
     const cv::Mat mask = maskForClass(img.detections, img.gray.size(), c);
     if (cv::countNonZero(mask) == 0) continue;
-    const Features f = extractor.extract(img.gray, mask);
-    features.norm = f.norm;
-    features.keypoints.insert(features.keypoints.end(), f.keypoints.begin(), f.keypoints.end());
-    if (features.descriptors.empty())
-      features.descriptors = f.descriptors.clone();
-    else if (!f.descriptors.empty())
-      cv::vconcat(features.descriptors, f.descriptors, features.descriptors);
-    labels.insert(labels.end(), f.size(), LabelSet::of(c));
+    appendPass(extractor.extract(img.gray, mask), c, features, labels);
   }
 }
 
