@@ -26,7 +26,10 @@ struct LocalizeArgs {
 };
 
 void runLocalize(LocalizeArgs& a) {
-  const SparseMap map = loadMap(a.map);
+  // Only the keypoints with landmarks: localization reads no others (same results, less memory).
+  MapLoadOptions load;
+  load.landmark_keypoints_only = true;
+  const SparseMap map = loadMap(a.map, load);
   requireReproducibleFeatures(map, a.map);
   if (const int he = astrobeeHistogramEqualization(map); he > 0)
     std::cerr << "semloc localize: warning: " << a.map << " comes from an Astrobee map built "

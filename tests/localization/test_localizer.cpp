@@ -151,6 +151,38 @@ TEST(Localization, SameResultsForOneAndFourThreadsAndTheSameSeed) {
   EXPECT_EQ(trajectoryText(a), trajectoryText(c));
 }
 
+// `semloc localize` loads only the keypoints with landmarks (MapLoadOptions): every mode gives
+// the same trajectory, inliers and match sets as with the whole map.
+TEST(Localization, LandmarkKeypointsOnlyMapGivesTheSameResults) {
+  MapLoadOptions lo;
+  lo.landmark_keypoints_only = true;
+  const SparseMap small = loadMap(fixture().map_path, lo);
+  size_t kept = 0, all = 0;
+  for (size_t i = 0; i < small.frames.size(); ++i) {
+    kept += small.frames[i].size();
+    all += fixture().map.frames.at(i).size();
+  }
+  ASSERT_LT(kept, all);
+  const auto& f = fixture();
+  for (LocalizationMode mode :
+       {LocalizationMode::kBaseline, LocalizationMode::kSemantic,
+        LocalizationMode::kSemanticFallback, LocalizationMode::kSemanticWeighted}) {
+    SCOPED_TRACE(localizationModeName(mode));
+    LocalizerOptions o;
+    o.mode = mode;
+    const SequenceLocalization whole = run(mode, 2);
+    const SequenceLocalization compact =
+        localizeSequence(Localizer(small, o), f.query, f.detections ? &*f.detections : nullptr, 2);
+    EXPECT_EQ(trajectoryText(compact), trajectoryText(whole));
+    ASSERT_EQ(compact.frames.size(), whole.frames.size());
+    for (size_t i = 0; i < whole.frames.size(); ++i) {
+      EXPECT_EQ(compact.frames[i].result.inliers, whole.frames[i].result.inliers) << i;
+      EXPECT_EQ(compact.frames[i].result.match_set, whole.frames[i].result.match_set) << i;
+    }
+    EXPECT_GT(summarize(whole).localized, 0);
+  }
+}
+
 TEST(Localization, LibraryApiSingleImageAndBadInput) {
   const auto& f = fixture();
   LocalizerOptions fo;

@@ -179,6 +179,53 @@ TEST_F(MapBuildTest, SaveLoadRoundTripIsExact) {
   EXPECT_EQ(cameraToJson(back.camera), cameraToJson(map.camera));
 }
 
+// Loading only the keypoints with landmarks keeps exactly those (in order, with their
+// descriptors, labels and landmarks), renumbers the observations onto them, and leaves the
+// retrieval database as it was.
+TEST_F(MapBuildTest, LandmarkKeypointsOnlyKeepsWhatLocalizationReads) {
+  test::TempDir tmp;
+  const SparseMap& map = result_->map;
+  saveMap(tmp / "map.semloc", map);
+  MapLoadOptions lo;
+  lo.landmark_keypoints_only = true;
+  const SparseMap small = loadMap(tmp / "map.semloc", lo);
+  ASSERT_EQ(small.frames.size(), map.frames.size());
+  size_t kept = 0, all = 0;
+  for (size_t i = 0; i < map.frames.size(); ++i) {
+    const MapFrame& a = map.frames[i];
+    const MapFrame& b = small.frames[i];
+    std::vector<int> expected;
+    for (size_t k = 0; k < a.size(); ++k)
+      if (a.landmark[k] >= 0) expected.push_back(static_cast<int>(k));
+    ASSERT_EQ(b.size(), expected.size()) << "frame " << i;
+    for (size_t j = 0; j < expected.size(); ++j) {
+      const int k = expected[j];
+      EXPECT_EQ(b.keypoints[j].pt, a.keypoints[k].pt);
+      EXPECT_EQ(b.labels[j], a.labels[k]);
+      EXPECT_EQ(b.landmark[j], a.landmark[k]);
+      EXPECT_EQ(
+          cv::norm(b.descriptors.row(static_cast<int>(j)), a.descriptors.row(k), cv::NORM_INF),
+          0.0);
+    }
+    kept += b.size();
+    all += a.size();
+  }
+  EXPECT_LT(kept, all);
+  ASSERT_EQ(small.landmarks.size(), map.landmarks.size());
+  for (size_t l = 0; l < map.landmarks.size(); ++l) {
+    ASSERT_EQ(small.landmarks[l].observations.size(), map.landmarks[l].observations.size());
+    for (size_t o = 0; o < map.landmarks[l].observations.size(); ++o) {
+      const Observation& was = map.landmarks[l].observations[o];
+      const Observation& now = small.landmarks[l].observations[o];
+      EXPECT_EQ(now.frame, was.frame);
+      EXPECT_EQ(small.frames[now.frame].keypoints[now.keypoint].pt,
+                map.frames[was.frame].keypoints[was.keypoint].pt);
+    }
+  }
+  EXPECT_EQ(small.database.vectors(), map.database.vectors());
+  // Localizing against it gives the same results: Localization.LandmarkKeypointsOnlyMapGives...
+}
+
 TEST_F(MapBuildTest, CorruptFilesFailCleanly) {
   const std::string bytes = serializeMap(result_->map);
   // Truncated.

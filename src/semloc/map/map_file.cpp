@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "semloc/map/map_proto.h"
+#include "semloc/map/map_stream.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
 
@@ -12,15 +13,6 @@ namespace {
 
 constexpr const char* kMapMagic = "semloc-map";
 constexpr const char* kVocabMagic = "semloc-vocabulary";
-
-uint64_t fnv1a64(const std::string& s) {
-  uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
 
 [[noreturn]] void fail(const std::string& source, const std::string& what) {
   throw InputError(source + ": " + what);
@@ -32,30 +24,28 @@ std::string wrap(const std::string& magic, const std::string& kind, std::string 
   f.set_magic(magic);
   f.set_version(version);
   f.set_kind(kind);
-  f.set_checksum(fnv1a64(payload));
+  f.set_checksum(fnv1a64(payload.data(), payload.size()));
   f.set_payload(std::move(payload));
   std::string out;
   if (!f.SerializeToString(&out)) throw InputError("cannot serialize " + kind);
   return out;
 }
 
-std::string unwrap(const std::string& bytes, const std::string& magic, const std::string& kind,
-                   const std::string& source, uint32_t max_version) {
-  proto::MapFile f;
-  if (bytes.empty()) fail(source, "empty file");
-  if (!f.ParseFromString(bytes))
-    fail(source, "not a semloc " + kind + " file (cannot parse; truncated?)");
-  if (f.magic() != magic)
-    fail(source, "not a semloc " + kind + " file (magic '" + f.magic().substr(0, 32) + "')");
-  if (f.version() < kMapFormatVersionNarrowLabels || f.version() > max_version)
-    fail(source, "unsupported format version " + std::to_string(f.version()) +
-                     " (this semloc reads versions " +
-                     std::to_string(kMapFormatVersionNarrowLabels) + ".." +
-                     std::to_string(max_version) + ")");
-  if (f.kind() != kind)
-    fail(source, "holds a '" + f.kind().substr(0, 32) + "', expected a " + kind);
-  if (fnv1a64(f.payload()) != f.checksum()) fail(source, "checksum mismatch (file corrupt)");
-  return std::move(*f.mutable_payload());
+SparseMap readMap(const StreamOpener& open, const std::string& source,
+                  const MapLoadOptions& options) {
+  const Envelope e = readEnvelope(open, kMapMagic, "map", source, kMapFormatVersion);
+  return readMapPayload(open, e, source, options);
+}
+
+VocabularyTree readVocabulary(const StreamOpener& open, const std::string& source) {
+  const Envelope e =
+      readEnvelope(open, kVocabMagic, "vocabulary", source, kMapFormatVersionNarrowLabels);
+  proto::VocabularyData p;
+  if (!p.ParseFromString(readPayload(open, e, source)))
+    fail(source, "vocabulary payload cannot be parsed");
+  VocabularyTree t = fromProto(p, source);
+  if (t.empty()) fail(source, "empty vocabulary");
+  return t;
 }
 
 }  // namespace
@@ -79,11 +69,10 @@ std::string serializeMap(const SparseMap& map) {
               wide ? kMapFormatVersion : kMapFormatVersionNarrowLabels);
 }
 
-SparseMap parseMap(const std::string& bytes, const std::string& source) {
-  const std::string payload = unwrap(bytes, kMapMagic, "map", source, kMapFormatVersion);
-  proto::MapData p;
-  if (!p.ParseFromString(payload)) fail(source, "map payload cannot be parsed");
-  return fromProto(p, source);
+SparseMap parseMap(const std::string& bytes, const std::string& source,
+                   const MapLoadOptions& options) {
+  if (bytes.empty()) fail(source, "empty file");
+  return readMap(bytesOpener(bytes), source, options);
 }
 
 void saveMap(const std::filesystem::path& path, const SparseMap& map) {
@@ -91,8 +80,8 @@ void saveMap(const std::filesystem::path& path, const SparseMap& map) {
   writeFileAtomic(path, serializeMap(map));
 }
 
-SparseMap loadMap(const std::filesystem::path& path) {
-  return parseMap(readFile(path), path.string());
+SparseMap loadMap(const std::filesystem::path& path, const MapLoadOptions& options) {
+  return readMap(fileOpener(path.string()), path.string(), options);
 }
 
 void saveVocabulary(const std::filesystem::path& path, const VocabularyTree& vocabulary) {
@@ -106,14 +95,7 @@ void saveVocabulary(const std::filesystem::path& path, const VocabularyTree& voc
 }
 
 VocabularyTree loadVocabulary(const std::filesystem::path& path) {
-  const std::string source = path.string();
-  const std::string payload =
-      unwrap(readFile(path), kVocabMagic, "vocabulary", source, kMapFormatVersionNarrowLabels);
-  proto::VocabularyData p;
-  if (!p.ParseFromString(payload)) fail(source, "vocabulary payload cannot be parsed");
-  VocabularyTree t = fromProto(p, source);
-  if (t.empty()) fail(source, "empty vocabulary");
-  return t;
+  return readVocabulary(fileOpener(path.string()), path.string());
 }
 
 MapSectionBytes mapSectionBytes(const SparseMap& map) {

@@ -21,13 +21,25 @@ constexpr uint32_t kMapFormatVersionNarrowLabels = 1;
 // payload) around a serialized proto::MapData; a vocabulary file the same around a
 // proto::VocabularyData.
 
+// How much of a map to keep in memory when it loads.
+struct MapLoadOptions {
+  // Drop every keypoint (with its descriptor and labels) that no landmark observes, renumbering
+  // the observations. Localization reads nothing else (matching is against landmarks and
+  // retrieval uses the stored database), so its results are the same while the map takes about
+  // a third of the memory (docs/MAP_FORMAT.md). Such a map is for reading: saved, it would lack
+  // the dropped keypoints, whose words its stored database still counts.
+  bool landmark_keypoints_only = false;
+};
+
 // Writes the map atomically (temporary file + rename). Throws InputError.
 void saveMap(const std::filesystem::path& path, const SparseMap& map);
-// Reads and validates a map; throws InputError naming the file and the problem.
-SparseMap loadMap(const std::filesystem::path& path);
+// Reads and validates a map as a stream, frame by frame (the file is never held whole in
+// memory); throws InputError naming the file and the problem.
+SparseMap loadMap(const std::filesystem::path& path, const MapLoadOptions& options = {});
 // The serialized bytes (what saveMap writes) and their parser (`source` names the input).
 std::string serializeMap(const SparseMap& map);
-SparseMap parseMap(const std::string& bytes, const std::string& source);
+SparseMap parseMap(const std::string& bytes, const std::string& source,
+                   const MapLoadOptions& options = {});
 
 // Bytes of each part of a serialized map (what `semloc map info` prints).
 struct MapSectionBytes {

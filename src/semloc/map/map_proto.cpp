@@ -282,9 +282,9 @@ void retrievalFromProto(const proto::MapData& p, const std::string& source, Spar
     return;
   }
   m.database.reset(m.vocabulary.numWords());
-  if (p.database().frames_size() != p.frames_size())
+  if (static_cast<size_t>(p.database().frames_size()) != m.frames.size())
     fail(source, "database has " + std::to_string(p.database().frames_size()) + " vectors for " +
-                     std::to_string(p.frames_size()) + " frames");
+                     std::to_string(m.frames.size()) + " frames");
   for (const auto& pv : p.database().frames()) {
     if (pv.word_size() != pv.value_size()) fail(source, "database: word/value sizes differ");
     BowVector v;
@@ -373,17 +373,38 @@ void toProto(const SparseMap& m, proto::MapData* p) {
   p->set_keep(m.keep);
 }
 
+MapDescriptorFormat descriptorFormatFromProto(const proto::MapData& p, const std::string& source) {
+  SparseMap m;
+  MapDescriptorFormat f;
+  descriptorFormatFromProto(p, source, m, f.bytes);
+  f.binary = m.binaryDescriptors();
+  return f;
+}
+
+MapFrame frameFromProto(const proto::Frame& pf, const MapDescriptorFormat& format,
+                        const std::string& where) {
+  return frameFromProto(pf, format.binary, format.bytes, where);
+}
+
 SparseMap fromProto(const proto::MapData& p, const std::string& source) {
+  const MapDescriptorFormat format = descriptorFormatFromProto(p, source);
+  std::vector<MapFrame> frames;
+  frames.reserve(p.frames_size());
+  for (int fi = 0; fi < p.frames_size(); ++fi)
+    frames.push_back(
+        frameFromProto(p.frames(fi), format, source + ": frame " + std::to_string(fi)));
+  return fromProto(p, std::move(frames), source);
+}
+
+SparseMap fromProto(const proto::MapData& p, std::vector<MapFrame> frames,
+                    const std::string& source) {
   SparseMap m;
   m.camera = fromProto(p.camera(), source);
   m.extractor = extractorFromJson(p.extractor_json(), source);
   int bytes = 0;
   descriptorFormatFromProto(p, source, m, bytes);
   m.classes = classesFromProto(p, source);
-  m.frames.reserve(p.frames_size());
-  for (int fi = 0; fi < p.frames_size(); ++fi)
-    m.frames.push_back(frameFromProto(p.frames(fi), m.binaryDescriptors(), bytes,
-                                      source + ": frame " + std::to_string(fi)));
+  m.frames = std::move(frames);
   if (static_cast<size_t>(p.landmarks_size()) > kMaxMapLandmarks)
     fail(source, std::to_string(p.landmarks_size()) + " landmarks, more than the " +
                      std::to_string(kMaxMapLandmarks) + " semloc loads");

@@ -84,15 +84,19 @@ std::vector<int8_t> laplacianSigns(const std::vector<cv::KeyPoint>& keypoints,
 }
 
 struct FrameMatcher::Part {
-  std::vector<int> rows;                    // train rows of this part (original indices)
-  cv::Mat sub;                              // their descriptors (CV_32F for float descriptors)
+  std::vector<int> rows;  // train rows of this part (original indices)
+  // Their descriptors (CV_32F for float descriptors) for brute-force search; released once
+  // `index` is built, which holds a copy of its own (cv::flann::Index clones its data).
+  cv::Mat sub;
   std::unique_ptr<cv::flann::Index> index;  // float descriptors with >= 1 row
+  int size() const { return static_cast<int>(rows.size()); }
 };
 
 FrameMatcher::FrameMatcher(const cv::Mat& train, int norm, const MatcherOptions& options,
                            std::vector<int8_t> signs)
-    : train_(train), norm_(norm), options_(options) {
+    : train_rows_(train.rows), train_cols_(train.cols), norm_(norm), options_(options) {
   options_.Check();
+  if (options_.mutual) train_ = train;  // the reverse check matches the train rows themselves
   signed_ = options_.laplacian_sign && !signs.empty();
   require(!signed_ || signs.size() == static_cast<size_t>(train.rows),
           "FrameMatcher: one Laplacian sign per descriptor row expected");
@@ -106,12 +110,13 @@ FrameMatcher::FrameMatcher(const cv::Mat& train, int norm, const MatcherOptions&
     cv::Mat sub(static_cast<int>(part->rows.size()), train.cols, train.type());
     for (size_t i = 0; i < part->rows.size(); ++i)
       train.row(part->rows[i]).copyTo(sub.row(static_cast<int>(i)));
-    if (binary) {
+    if (binary || sub.type() == CV_32F)
       part->sub = sub;
-    } else {
+    else
       sub.convertTo(part->sub, CV_32F);
-      if (part->sub.rows > 0 && !options_.brute_force)
-        part->index = buildFloatIndex(part->sub, options_);
+    if (!binary && part->sub.rows > 0 && !options_.brute_force) {
+      part->index = buildFloatIndex(part->sub, options_);
+      part->sub.release();
     }
     parts_.push_back(std::move(part));
   }
@@ -123,7 +128,7 @@ void FrameMatcher::knn(const cv::Mat& query, const std::vector<int8_t>& query_si
                        std::vector<cv::DMatch>* ratio_matches, std::vector<int>* best) const {
   require(!signed_ || query_signs.size() == static_cast<size_t>(query.rows),
           "FrameMatcher: the train set has Laplacian signs, the query needs one per row");
-  require(query.empty() || train_.empty() || query.cols == train_.cols,
+  require(query.empty() || train_rows_ == 0 || train_cols_ == 0 || query.cols == train_cols_,
           "FrameMatcher: descriptor widths differ");
   if (best) best->assign(static_cast<size_t>(query.rows), -1);
   const bool binary = norm_ == cv::NORM_HAMMING || norm_ == cv::NORM_HAMMING2;
@@ -132,11 +137,11 @@ void FrameMatcher::knn(const cv::Mat& query, const std::vector<int8_t>& query_si
     std::vector<int> qrows;
     for (int i = 0; i < query.rows; ++i)
       if (!signed_ || (query_signs[i] > 0) == (c == 0)) qrows.push_back(i);
-    if (qrows.empty() || part.sub.rows == 0) continue;
+    if (qrows.empty() || part.size() == 0) continue;
     cv::Mat q(static_cast<int>(qrows.size()), query.cols, query.type());
     for (size_t i = 0; i < qrows.size(); ++i)
       query.row(qrows[i]).copyTo(q.row(static_cast<int>(i)));
-    const int k = std::min(2, part.sub.rows);
+    const int k = std::min(2, part.size());
     cv::Mat idx(q.rows, 2, CV_32S, cv::Scalar(-1));
     cv::Mat dist(q.rows, 2, CV_32F, cv::Scalar(std::numeric_limits<float>::max()));
     if (binary || options_.brute_force) {
@@ -155,8 +160,8 @@ void FrameMatcher::knn(const cv::Mat& query, const std::vector<int8_t>& query_si
       q.convertTo(qf, CV_32F);
       cv::Mat fi(q.rows, k, CV_32S), fd(q.rows, k, CV_32F);
       part.index->knnSearch(qf, fi, fd, k,
-                            part.sub.rows <= 64 ? cv::flann::SearchParams()
-                                                : cv::flann::SearchParams(options_.flann_checks));
+                            part.size() <= 64 ? cv::flann::SearchParams()
+                                              : cv::flann::SearchParams(options_.flann_checks));
       for (int i = 0; i < q.rows; ++i)
         for (int j = 0; j < k; ++j) {
           idx.at<int>(i, j) = fi.at<int>(i, j);

@@ -79,7 +79,7 @@ class FrameMatcher {
   // options.mutual: `reverse` must be the FrameMatcher of `query` (same options).
   std::vector<cv::DMatch> match(const cv::Mat& query, const std::vector<int8_t>& query_signs = {},
                                 const FrameMatcher* reverse = nullptr) const;
-  size_t size() const { return static_cast<size_t>(train_.rows); }
+  size_t size() const { return static_cast<size_t>(train_rows_); }
 
  private:
   struct Part;
@@ -88,7 +88,8 @@ class FrameMatcher {
   void knn(const cv::Mat& query, const std::vector<int8_t>& query_signs,
            std::vector<cv::DMatch>* ratio_matches, std::vector<int>* best) const;
 
-  cv::Mat train_;
+  cv::Mat train_;  // kept only for options.mutual (the parts hold their own copies)
+  int train_rows_ = 0, train_cols_ = 0;
   int norm_;
   MatcherOptions options_;
   bool signed_ = false;

@@ -63,7 +63,7 @@ void writeImageAtomic(const fs::path& path, const cv::Mat& image) {
                   std::string_view(reinterpret_cast<const char*>(buffer.data()), buffer.size()));
 }
 
-std::string readFile(const fs::path& path) {
+void checkInputFile(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path.string() + ": no such file");
   if (fs::is_directory(path, ec)) throw InputError(path.string() + ": is a folder, not a file");
@@ -72,6 +72,10 @@ std::string readFile(const fs::path& path) {
     throw InputError(path.string() + ": " + std::to_string(bytes) +
                      " bytes, more than the largest file semloc reads (" +
                      std::to_string(kMaxInputFileBytes) + " bytes, 1 GiB)");
+}
+
+std::string readFile(const fs::path& path) {
+  checkInputFile(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open for reading");
   std::ostringstream ss;

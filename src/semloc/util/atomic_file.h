@@ -16,5 +16,8 @@ void writeImageAtomic(const std::filesystem::path& path, const cv::Mat& image);
 
 // Reads a whole file; throws InputError naming the file when it cannot be read.
 std::string readFile(const std::filesystem::path& path);
+// Throws InputError naming the file unless it exists, is not a folder and is not larger than
+// the largest file semloc reads (1 GiB); what readFile checks before it reads.
+void checkInputFile(const std::filesystem::path& path);
 
 }  // namespace semloc
