@@ -1,7 +1,8 @@
 // Fuzz target: the payload of a map file (the MapData message). The harness seals the mutated
 // payload in a valid envelope with its checksum recomputed (FNV-1a 64, as map_file.cpp), so every
-// input reaches the payload parser and the map's validation; a map that parses must also
-// survive a save/load round trip and answer a retrieval query.
+// input reaches the payload parser and the map's validation (loaded whole and with only the
+// keypoints that have landmarks); a map that parses must also survive a save/load round trip
+// and answer a retrieval query.
 #include "fuzz_input.h"
 #include "semloc/map/map.pb.h"
 #include "semloc/map/map_file.h"
@@ -28,6 +29,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   f.set_checksum(fnv1a64(f.payload()));
   const std::string bytes = f.SerializeAsString();
   semloc::fuzz::expectCleanErrors([&] {
+    semloc::MapLoadOptions compact;
+    compact.landmark_keypoints_only =
+        true;  // what `semloc localize` loads: renumbered observations
+    semloc::parseMap(bytes, "fuzz.map", compact);
     const semloc::SparseMap map = semloc::parseMap(bytes, "fuzz.map");
     semloc::parseMap(semloc::serializeMap(map), "round trip");
     if (!map.frames.empty() && !map.vocabulary.empty())
