@@ -86,8 +86,9 @@ void addDetectorOptions(CLI::App* cmd, DetectorOptions& d, CLI::Option* detectio
                                 "(semloc detect; its card beside it)");
   if (detections) model->excludes(detections);
   addPathOption(cmd, "--detector-card", d.card, "--detector: model card JSON")->needs(model);
-  cmd->add_option("--detector-score", d.score, "--detector: minimum score")
-      ->capture_default_str()
+  cmd->add_option_function<float>(
+         "--detector-score", [&d](const float& s) { d.score = s; },
+         "--detector: minimum score (default: the model card's \"score\", else 0.5)")
       ->needs(model);
   cmd->add_option("--detector-threads", d.threads, "--detector: images in parallel")
       ->capture_default_str()

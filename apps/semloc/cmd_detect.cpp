@@ -51,7 +51,9 @@ void registerDetect(CLI::App& app) {
                   "Sequence folder (gray/, gray_raw/), image folder, or a list file of paths")
       ->required();
   cmd->add_option("--out", args->out, "Detections JSON to write")->required();
-  cmd->add_option("--score", o.score, "Minimum score")->capture_default_str();
+  cmd->add_option_function<float>(
+      "--score", [&o](const float& s) { o.score = s; },
+      "Minimum score (default: the model card's \"score\", else 0.5)");
   cmd->add_option("--nms", o.nms, "NMS IoU threshold")->capture_default_str();
   cmd->add_flag("--class-agnostic", o.class_agnostic, "NMS over all classes (default: per class)");
   cmd->add_option("--threads", o.threads, "Images in parallel (one network each)")

@@ -30,6 +30,19 @@ TEST(ModelCard, ReadsClassesStaticAndInput) {
   EXPECT_EQ(c.attributes(), 8);
 }
 
+TEST(ModelCard, DefaultScoreFromTheCard) {
+  auto j = cardJson("single-stage-rows", 3);
+  EXPECT_FLOAT_EQ(modelCardFromJson(j, "m.json").score, 0.5f);  // absent: 0.5
+  j["score"] = 0.3;
+  EXPECT_FLOAT_EQ(modelCardFromJson(j, "m.json").score, 0.3f);
+  j["score"] = 1.5;
+  EXPECT_THROW(modelCardFromJson(j, "m.json"), InputError);
+  DetectorOptions o;
+  o.model = "m.onnx";
+  o.score = 2.0f;
+  EXPECT_THROW(o.Check(), OptionError);
+}
+
 TEST(ModelCard, ContradictionsNameTheCard) {
   auto j = cardJson("fastestdet", 3);
   j["output"] = {{"shape", {1, 9, 4, 4}}};  // 5 + 3 = 8 attributes, not 9

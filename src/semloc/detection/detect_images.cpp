@@ -153,7 +153,7 @@ DetectRun detectImages(const DetectorOptions& options, const std::vector<DetectI
               {"decoder", decoderFamilyName(d0.card().decoder)},
               {"model", d0.options().model.filename().string()},
               {"card", d0.card().source.filename().string()},
-              {"score", options.score},
+              {"score", d0.minScore()},
               {"nms", options.nms},
               {"class_agnostic_nms", options.class_agnostic}};
   for (size_t i = 0; i < images.size(); ++i) set.images[images[i].key] = std::move(found[i]);

@@ -12,7 +12,7 @@ namespace fs = std::filesystem;
 
 void DetectorOptions::Check() const {
   require(!model.empty(), "detector: a model file is needed (--model)");
-  require(score >= 0 && score <= 1, "detector: --score must be in [0, 1]");
+  require(!score || (*score >= 0 && *score <= 1), "detector: --score must be in [0, 1]");
   require(nms >= 0 && nms <= 1, "detector: --nms must be in [0, 1]");
   require(threads >= 1 && threads <= 256, "detector: --threads must be in [1, 256]");
 }
@@ -129,7 +129,7 @@ std::vector<Detection> Detector::detect(const cv::Mat& image) {
   } catch (const cv::Exception& e) {
     throw InputError(options_.model.string() + ": inference failed: " + e.err);
   }
-  return nonMaximumSuppression(decodeOutput(out, card_, in.transform, options_.score), options_.nms,
+  return nonMaximumSuppression(decodeOutput(out, card_, in.transform, minScore()), options_.nms,
                                options_.class_agnostic);
 }
 

@@ -17,7 +17,7 @@ struct DetectorOptions {
   std::optional<std::filesystem::path> card;  // default: findModelCard
   // Replaces the card's class names / static flags (same count, ids 0..C-1 in output order).
   std::optional<std::filesystem::path> classes;
-  float score = 0.5f;           // minimum score of a kept box
+  std::optional<float> score;   // minimum score of a kept box (default: the card's, else 0.5)
   double nms = 0.45;            // NMS IoU threshold
   bool class_agnostic = false;  // NMS over all classes (default: per class)
   int threads = 1;              // detectImages: images in parallel, one network per worker
@@ -46,6 +46,8 @@ class Detector {
 
   const ModelCard& card() const { return card_; }
   const DetectorOptions& options() const { return options_; }
+  // The minimum score of a kept box: the options', else the card's.
+  float minScore() const { return options_.score.value_or(card_.score); }
   // Boxes of an 8-bit image (gray or BGR) in its own pixels, after NMS, by descending score.
   std::vector<Detection> detect(const cv::Mat& image);
   // The raw network output of a prepared input.

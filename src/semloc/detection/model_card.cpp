@@ -25,6 +25,7 @@ void ModelCard::Check() const {
   if (input.width <= 0 || input.height <= 0 || input.width > 4096 || input.height > 4096)
     throw InputError(src + ": input width/height must be in [1, 4096]");
   if (!(input.scale > 0)) throw InputError(src + ": input scale must be > 0");
+  if (!(score >= 0 && score <= 1)) throw InputError(src + ": score must be in [0, 1]");
   if (classes.empty()) throw InputError(src + ": no classes");
   for (size_t i = 0; i < classes.size(); ++i)
     if (!classes.findById(static_cast<int>(i)))
@@ -98,6 +99,7 @@ ModelCard modelCardFromJson(const nlohmann::json& j, const fs::path& source) {
     c.name = j.value("name", source.stem().string());
     c.decoder = decoderFromName(j.at("decoder").get<std::string>(), src);
     c.input = inputSpec(j.at("input"), src);
+    c.score = j.value("score", c.score);
     if (j.contains("output")) {
       const auto& o = j.at("output");
       if (o.contains("shape")) c.output_shape = o.at("shape").get<std::vector<int>>();

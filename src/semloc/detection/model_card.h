@@ -44,7 +44,9 @@ struct ModelCard {
   std::vector<int> output_shape;
   bool objectness = true;   // kSingleStageRows: rows carry an objectness column
   bool transposed = false;  // kSingleStageRows: [1, attributes, N] instead of [1, N, attributes]
-  ClassSet classes;         // ids 0..C-1 in output order
+  // The model's minimum score of a kept box ("score"; a detector's --score overrides it).
+  float score = 0.5f;
+  ClassSet classes;  // ids 0..C-1 in output order
 
   // Attributes per cell / row the decoder reads: 5 + C (FastestDet), 4 (+1) + C (rows).
   int attributes() const;
