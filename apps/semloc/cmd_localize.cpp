@@ -44,9 +44,9 @@ void runLocalize(LocalizeArgs& a) {
   const SequenceData seq = readSequence(a.sequence, ro);
   std::optional<DetectionSet> dets;
   std::optional<DetectRun> detected;
+  std::vector<DetectImage> gray;
   if (!a.detector.model.empty()) {
     // The sequence's undistorted images, in the map's classes (by name).
-    std::vector<DetectImage> gray;
     for (const DetectImage& im : listDetectImages(a.sequence))
       if (im.key.rfind("gray/", 0) == 0) gray.push_back(im);
     detected = runInlineDetector(a.detector, gray);
@@ -59,8 +59,14 @@ void runLocalize(LocalizeArgs& a) {
     std::cerr << "semloc localize: warning: no detections; mode " << localizationModeName(o.mode)
               << " sees no boxes\n";
   const Localizer localizer(map, o);
-  const SequenceLocalization s = localizeSequence(localizer, seq, dets ? &*dets : nullptr,
-                                                  a.threads, terminalProgress("localize"));
+  SequenceLocalization s = localizeSequence(localizer, seq, dets ? &*dets : nullptr, a.threads,
+                                            terminalProgress("localize"));
+  if (detected) {  // detection is a timed stage of each frame (frames.csv ms_detection)
+    std::vector<std::pair<std::string, double>> ms;
+    for (size_t i = 0; i < gray.size() && i < detected->ms.size(); ++i)
+      ms.emplace_back(gray[i].key, detected->ms[i]);
+    s.setDetectionTimes(ms);
+  }
   nlohmann::json settings = o.toJson();
   settings["map"] = a.map;
   settings["sequence"] = a.sequence;

@@ -58,13 +58,17 @@ void runBuild(const BuildArgs& a) {
   }
   std::optional<VocabularyTree> vocab;
   if (!a.vocabulary.empty()) vocab = loadVocabulary(a.vocabulary);
-  const MapBuildResult r = buildMap(seq, o, vocab ? &*vocab : nullptr, stageProgress("map build"));
+  MapBuildResult r = buildMap(seq, o, vocab ? &*vocab : nullptr, stageProgress("map build"));
+  if (detected) {  // the inline detector is the build's first timed stage
+    r.stats.timings.insert(r.stats.timings.begin(), {"detection", detected->wall_seconds});
+    r.stats.total_seconds += detected->wall_seconds;
+  }
   saveMap(a.out, r.map);
   std::ostringstream log;
   log << "semloc map build " << a.src.dir.string() << " -> " << a.out << "\n"
       << "camera " << (seq.camera_source.empty() ? "(given)" : seq.camera_source) << ", detections "
-      << (seq.detections_source.empty() ? "(none)" : seq.detections_source) << "\n"
-      << r.stats.toText();
+      << (seq.detections_source.empty() ? "(none)" : seq.detections_source) << "\n";
+  log << r.stats.toText();
   std::cout << log.str();
   const std::string log_path = a.log.empty() ? a.out + ".log.json" : a.log;
   nlohmann::json j = {{"options", o.toJson()}, {"stats", r.stats.toJson()}, {"map", a.out}};

@@ -31,7 +31,9 @@ std::string SequenceLocalization::framesCsv(bool timings) const {
   std::ostringstream o;
   o << "timestamp_ns,key,success,keypoints,candidates,matches,inliers,rms_px,match_set,error_m,"
        "error_deg";
+  const bool detection = timings && hasDetectionTimes();
   if (timings) o << ",ms_features,ms_retrieval,ms_matching,ms_ransac,ms_refinement,ms_total";
+  if (detection) o << ",ms_detection";
   o << "\n";
   for (const auto& f : frames) {
     const auto& r = f.result;
@@ -45,10 +47,26 @@ std::string SequenceLocalization::framesCsv(bool timings) const {
     if (timings)
       o << std::setprecision(3) << "," << r.ms.features << "," << r.ms.retrieval << ","
         << r.ms.matching << "," << r.ms.ransac << "," << r.ms.refinement << "," << r.ms.total;
+    if (detection) {
+      o << ",";
+      if (f.ms_detection >= 0) o << f.ms_detection;
+    }
     o << "\n";
     o.unsetf(std::ios::fixed);
   }
   return o.str();
+}
+
+bool SequenceLocalization::hasDetectionTimes() const {
+  return std::any_of(frames.begin(), frames.end(),
+                     [](const FrameLocalization& f) { return f.ms_detection >= 0; });
+}
+
+void SequenceLocalization::setDetectionTimes(
+    const std::vector<std::pair<std::string, double>>& ms_by_key) {
+  for (const auto& [key, ms] : ms_by_key)
+    for (auto& f : frames)
+      if (f.key == key) f.ms_detection = ms;
 }
 
 nlohmann::json LocalizationSummary::toJson() const {

@@ -20,6 +20,9 @@ struct FrameLocalization {
   LocalizationResult result;
   bool has_groundtruth = false;
   double error_m = -1, error_deg = -1;  // against the ground truth when both exist (pose >= 4)
+  // The inline detector's time on this frame's image (reading, inference, decoding); < 0 when
+  // the detections came from a file.
+  double ms_detection = -1;
 };
 
 struct SequenceLocalization {
@@ -30,9 +33,12 @@ struct SequenceLocalization {
   Trajectory trajectory() const;
   // One line per frame: timestamp_ns,key,success,keypoints,candidates,matches,inliers,rms_px,
   // match_set,error_m,error_deg,ms_features,ms_retrieval,ms_matching,ms_ransac,ms_refinement,
-  // ms_total (errors blank without ground truth). `timings` false leaves the ms columns out
-  // (a reproducible file).
+  // ms_total (errors blank without ground truth), then ms_detection when a detector ran inline
+  // (hasDetectionTimes). `timings` false leaves the ms columns out (a reproducible file).
   std::string framesCsv(bool timings = true) const;
+  bool hasDetectionTimes() const;
+  // Records the inline detector's time per image key (frames whose key is absent keep -1).
+  void setDetectionTimes(const std::vector<std::pair<std::string, double>>& ms_by_key);
 };
 
 // Summary against the ground truth: success rate within 0.3 m / 5 deg (missing frames count as
