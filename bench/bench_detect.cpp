@@ -1,7 +1,8 @@
-// The detector stage (issue 16): FastestDet inference per 640x480 image on one core, images per
-// second through detectImages with 1 and 2 workers, and the class-label cost of matching with
-// 8 vs 80 classes (the LabelSet inline word vs its heap words), beside the 64-bit mask that
-// LabelSet replaced. Models from ../shared/models (skipped when absent).
+// The detector stage (issue 16): FastestDet and the ISS model's inference per 640x480 image on
+// one core, images per second through detectImages with 1 and 2 workers, and the class-label
+// cost of matching with 8 vs 80 classes (the LabelSet inline word vs its heap words), beside the
+// 64-bit mask that LabelSet replaced. FastestDet from ../shared/models, the ISS model from
+// models/ (each skipped when absent).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -45,6 +46,20 @@ void BM_FastestDetOneCore(benchmark::State& state) {
   state.counters["boxes"] = static_cast<double>(boxes) / state.iterations();
 }
 BENCHMARK(BM_FastestDetOneCore)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// The ISS detector semloc trains (models/iss_detector_320x224.onnx) on a 640x480 image.
+void BM_IssDetectorOneCore(benchmark::State& state) {
+  DetectorOptions o;
+  o.model = fs::path(SEMLOC_SOURCE_DIR) / "models" / "iss_detector_320x224.onnx";
+  if (!fs::exists(o.model)) return state.SkipWithError("ISS detector not found");
+  cv::setNumThreads(1);
+  Detector d(o);
+  const cv::Mat img = image640();
+  size_t boxes = 0;
+  for (auto _ : state) boxes += d.detect(img).size();
+  state.counters["boxes"] = static_cast<double>(boxes) / state.iterations();
+}
+BENCHMARK(BM_IssDetectorOneCore)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // detectImages over 16 640x480 images (written once to a temporary folder): images per second.
 void BM_DetectImagesThreads(benchmark::State& state) {
