@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "semloc/pipeline/demo.h"
+#include "semloc/pipeline/demo_detections.h"
 #include "semloc/util/error.h"
 
 namespace semloc::cli {
@@ -36,6 +37,8 @@ std::string commandLine(const DemoOptions& o) {
   if (o.threads != d.threads) line += " --threads " + std::to_string(o.threads);
   if (!o.learned) line += " --no-learned";
   if (!o.model.empty()) line += " --model " + o.model;
+  if (o.detections != d.detections) line += " --detections " + o.detections;
+  if (!o.detector.empty()) line += " --detector " + o.detector;
   if (o.reuse) line += " --reuse";
   return line;
 }
@@ -89,6 +92,15 @@ void registerDemo(CLI::App& app) {
   cmd->add_option("--model", o.model,
                   "The XFeat ONNX model (default: $SEMLOC_MODELS/, models/, ../shared/models/, "
                   "the configured shared folder's models/)");
+  cmd->add_option("--detections", o.detections,
+                  "The boxes of maps, localization and relative pose: simulated (the dataset's "
+                  "simulated detector), or also a second pass beside it with learned (a detector "
+                  "run on the images) or gt (ground-truth boxes)")
+      ->check(CLI::IsMember(demoDetectionsNames()))
+      ->capture_default_str();
+  cmd->add_option("--detector", o.detector,
+                  "--detections learned: the ONNX detector (default: the shipped ISS model, " +
+                      std::string(kIssDetectorModelName) + ")");
   cmd->add_flag("--reuse", o.reuse,
                 "Keep OUT/dataset and OUT/maps when they were made with the same settings");
   cmd->callback([a] {

@@ -60,7 +60,7 @@ semloc_layer(evaluation DEPS camera estimators geometry io map util)
 semloc_layer(localization
   DEPS camera estimators features geometry io map matching retrieval semantic util)
 semloc_layer(pipeline
-  DEPS camera estimators evaluation features geometry io localization map matching report
+  DEPS camera detection estimators evaluation features geometry io localization map matching report
        retrieval semantic synth util)
 
 # Every folder is a layer: a new folder without a semloc_layer() line would be left out of the

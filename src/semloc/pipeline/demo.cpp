@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include "semloc/features/model_path.h"
 #include "semloc/features/xfeat/xfeat_model.h"
@@ -14,6 +15,7 @@
 #include "semloc/map/map_file.h"
 #include "semloc/map/map_ops.h"
 #include "semloc/map/sparse_map.h"
+#include "semloc/pipeline/demo_detections.h"
 #include "semloc/pipeline/demo_report.h"
 #include "semloc/pipeline/learned_rows.h"
 #include "semloc/pipeline/relpose_experiment.h"
@@ -21,6 +23,7 @@
 #include "semloc/synth/generator.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
+#include "semloc/util/resource_paths.h"
 #include "semloc/util/stopwatch.h"
 
 namespace semloc {
@@ -56,6 +59,9 @@ void DemoOptions::Check() const {
   e.dynamic_min = dynamic_min;
   e.dynamic_max = dynamic_max;
   e.Check();
+  const DemoDetections d = demoDetectionsFromName(detections);  // throws OptionError
+  require(detector.empty() || d == DemoDetections::kLearned,
+          "demo: --detector goes with --detections learned");
   synthOptions().Check();
   mapOptions().Check();
 }
@@ -108,6 +114,21 @@ nlohmann::json DemoOptions::toJson() const {
           {"map", mapOptions().toJson()}};
 }
 
+namespace {
+
+// The options as JSON, with the detections when they are not the default simulated ones (the
+// default run's files stay as they were).
+nlohmann::json optionsJson(const DemoOptions& o) {
+  nlohmann::json j = o.toJson();
+  if (o.detections != DemoOptions().detections) {
+    j["detections"] = o.detections;
+    j["detector"] = o.detector;
+  }
+  return j;
+}
+
+}  // namespace
+
 nlohmann::json DemoResult::toJson() const {
   nlohmann::json st = nlohmann::json::array();
   for (const auto& s : stages) st.push_back({{"stage", s.name}, {"seconds", s.seconds}});
@@ -138,17 +159,21 @@ void makeDataset(const DemoOptions& o, const fs::path& dir, const DemoProgress& 
 // Stage 2: the full map (every keypoint; baseline, semantic-fallback, exclude-movable) and the
 // semantic map (the paper's: features detected only inside static-class boxes, static
 // landmarks only; serves `semantic`).
+// `pass` names a second detections pass ("" = the simulated one): its boxes and stage names.
 void makeMaps(const DemoOptions& o, const fs::path& dataset, const fs::path& maps,
-              const DemoProgress& progress, std::vector<DemoStage>& stages) {
+              const DemoProgress& progress, std::vector<DemoStage>& stages,
+              const std::string& pass = "") {
   SequenceSource src;
   src.dir = dataset / kMapSequenceName;
+  if (!pass.empty()) src.detections = src.dir / demoDetectionsFile(demoDetectionsFromName(pass));
+  const std::string suffix = pass.empty() ? "" : " (" + pass + ")";
   std::optional<MapSequence> seq;
   for (const std::string keep : {"all", "static"}) {
-    const std::string name = keep == "all" ? "full" : "semantic";
+    const std::string name = (keep == "all" ? "full" : "semantic");
     const fs::path map_path = maps / (name + ".map"), log = maps / (name + ".map.log.json");
     MapBuildOptions mo = o.mapOptions();
     mo.keep = keep;
-    if (o.reuse && fs::exists(map_path)) {
+    if (o.reuse && pass.empty() && fs::exists(map_path)) {  // a second pass is always rebuilt
       const auto j = readJsonIfPresent(log);
       if (j.is_object() && j.contains("options") && j["options"] == mo.toJson()) continue;
     }
@@ -156,15 +181,15 @@ void makeMaps(const DemoOptions& o, const fs::path& dataset, const fs::path& map
     if (!seq) seq = loadMapSequence(src);
     BuildProgress bp;
     if (progress)
-      bp = [&progress, name](const std::string& stage, size_t d, size_t t) {
-        progress("map " + name + ": " + stage, d, t);
+      bp = [&progress, name, suffix](const std::string& stage, size_t d, size_t t) {
+        progress("map " + name + suffix + ": " + stage, d, t);
       };
     const MapBuildResult r = buildMap(*seq, mo, nullptr, bp);
     saveMap(map_path, r.map);
     writeFileAtomic(
         log,
         nlohmann::json({{"options", mo.toJson()}, {"stats", r.stats.toJson()}}).dump(2) + "\n");
-    stages.push_back({"map " + name, timer.seconds()});
+    stages.push_back({"map " + name + suffix, timer.seconds()});
   }
 }
 
@@ -177,7 +202,10 @@ namespace {
 std::vector<DemoRun> localizeAll(const DemoOptions& o, const SparseMap& full,
                                  const SparseMap& semantic,
                                  const std::vector<SequenceData>& sequences, const fs::path& runs,
-                                 const DemoProgress& progress) {
+                                 const DemoProgress& progress,
+                                 const std::string& detections =
+                                     "detections.json (simulated "
+                                     "detector)") {
   size_t total_frames = 0;
   for (const SequenceData& seq : sequences) total_frames += seq.frames.size() * o.modes.size();
   std::vector<DemoRun> records;
@@ -201,7 +229,7 @@ std::vector<DemoRun> localizeAll(const DemoOptions& o, const SparseMap& full,
       nlohmann::json settings = lo.toJson();
       settings["map"] = on_semantic ? "maps/semantic.map" : "maps/full.map";
       settings["sequence"] = "dataset/" + seq.name;
-      settings["detections"] = "detections.json (simulated detector)";
+      settings["detections"] = detections;
       writeLocalization(runs / seq.name / mode_name, s, settings);
       records.push_back({mode_name, si, std::move(s)});
     }
@@ -213,15 +241,17 @@ std::vector<DemoRun> localizeAll(const DemoOptions& o, const SparseMap& full,
 RelposeExperiment relposeOnFullMap(const DemoOptions& o, const SparseMap& full,
                                    const fs::path& dataset,
                                    const std::vector<std::string>& sequences,
-                                   const DemoProgress& progress) {
+                                   const DemoProgress& progress, const std::string& pass = "") {
   RelposeExperimentOptions ro;
   ro.sequences = sequences;
   ro.threads = o.threads;
   ro.two_view.matcher.seed = o.seed;
+  if (!pass.empty()) ro.detections_file = demoDetectionsFile(demoDetectionsFromName(pass));
+  const std::string label = pass.empty() ? "relpose" : "relpose (" + pass + ")";
   RelposeProgress rp;
-  if (progress) rp = [&progress](size_t d, size_t t) { progress("relpose", d, t); };
+  if (progress) rp = [&progress, label](size_t d, size_t t) { progress(label, d, t); };
   const RelposeExperiment relpose = runRelposeExperiment(full, dataset, ro, rp);
-  writeRelposeTables(relpose, o.out / "results");
+  writeRelposeTables(relpose, (pass.empty() ? o.out : o.out / pass) / "results");
   return relpose;
 }
 
@@ -279,6 +309,71 @@ DemoReportInputs reportInputs(const DemoOptions& o, const fs::path& dataset, con
   return ri;
 }
 
+// Stage 1b of --detections learned: the detector on every sequence's gray/ images.
+std::string detectDataset(const DemoOptions& o, const fs::path& dataset,
+                          const std::vector<std::string>& names, const DemoProgress& progress) {
+  const fs::path model = findModel(kIssDetectorModelName, o.detector, "--detector");
+  std::vector<fs::path> dirs = {dataset / kMapSequenceName};
+  for (const auto& n : names) dirs.push_back(dataset / n);
+  const int threads = o.threads > 0
+                          ? o.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::function<void(size_t, size_t)> p;
+  if (progress) p = [&progress](size_t d, size_t t) { progress("detect", d, t); };
+  const DemoDetectorRun r = detectSequences(model, dirs, threads, p);
+  std::ostringstream s;
+  s << "detector " << model.filename().string() << " on " << r.images << " images (median "
+    << std::fixed << std::setprecision(1) << r.median_ms << " ms per image)";
+  return s.str();
+}
+
+// The second pass of --detections learned|gt: both maps, every sequence in every mode and the
+// relative-pose experiment with those boxes, under OUT/<pass>/ (maps/, runs/, results/).
+std::optional<DemoDetectionsPass> runDetectionsPass(const DemoOptions& o, const fs::path& dataset,
+                                                    const std::vector<std::string>& names,
+                                                    const DemoProgress& progress,
+                                                    std::vector<DemoStage>& stages) {
+  const DemoDetections kind = demoDetectionsFromName(o.detections);
+  if (kind == DemoDetections::kSimulated) return std::nullopt;
+  const std::string pass = demoDetectionsName(kind), file = demoDetectionsFile(kind);
+  const fs::path base = o.out / pass;
+  DemoDetectionsPass p;
+  p.label = demoDetectionsLabel(kind);
+  p.source = file + " (ground-truth boxes)";
+  Stopwatch stage;
+  if (kind == DemoDetections::kLearned) {
+    p.source = file + ": " + detectDataset(o, dataset, names, progress);
+    stages.push_back({"detect", stage.lapSeconds()});
+  }
+  makeMaps(o, dataset, base / "maps", progress, stages, pass);
+  stage.restart();
+  const SparseMap full = loadMap(base / "maps" / "full.map");
+  const SparseMap semantic = loadMap(base / "maps" / "semantic.map");
+  std::vector<SequenceData> sequences;
+  for (const auto& name : names)
+    sequences.push_back(readSequence(dataset / name, {.detections_file = file}));
+  localizeAll(o, full, semantic, sequences, base / "runs", progress, p.source);
+  stages.push_back({"localize (" + pass + ")", stage.lapSeconds()});
+  p.relpose = relposeOnFullMap(o, full, dataset, names, progress, pass);
+  stages.push_back({"relpose (" + pass + ")", stage.lapSeconds()});
+  p.runs = evaluateRuns(base / "runs", dataset);
+  writeLocalizationTables(p.runs, base / "results");
+  return p;
+}
+
+// The second pass's tables as printed: its comparison with the simulated pass, then its own.
+std::string passMarkdown(const LocalizationRuns& runs, const RelposeExperiment& relpose,
+                         const std::optional<DemoDetectionsPass>& p) {
+  if (!p) return "";
+  std::string md = "\n## Relocalization, " + p->label + " detections\n\n" + p->source + "\n\n";
+  for (const Table& t : detectionsComparisonTables(runs.tables(), p->runs.tables(), p->label))
+    md += t.toMarkdown() + "\n";
+  md += p->runs.toMarkdown() + "\n## Relative pose, " + p->label + " detections\n\n";
+  for (const Table& t : detectionsComparisonTables(relpose.tables(), p->relpose.tables(), p->label))
+    md += t.toMarkdown() + "\n";
+  return md + p->relpose.toMarkdown();
+}
+
 }  // namespace
 
 DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
@@ -321,6 +416,12 @@ DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
                         learnedMarkdown(relpose, learned) + semanticVersusBaseline(evaluated);
   res.stages.push_back({"evaluate", stage.lapSeconds()});
 
+  // Stage 5b (--detections learned|gt): the second pass, beside the simulated one.
+  const std::optional<DemoDetectionsPass> pass =
+      runDetectionsPass(o, dataset, res.sequences, progress, res.stages);
+  res.tables_markdown += passMarkdown(evaluated, relpose, pass);
+  stage.restart();
+
   // Stage 6: the report.
   if (progress) progress("report", 0, 1);
   DemoReportInputs ri = reportInputs(o, dataset, maps, full, semantic, sequences, records);
@@ -328,6 +429,7 @@ DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
   ri.relpose = relpose;
   ri.relpose_learned = learned;
   ri.learned_note = learned_note;
+  ri.detections_pass = pass;
   res.report = o.out / "report" / "index.html";
   fs::create_directories(res.report.parent_path());
   res.stages.push_back({"report", stage.lapSeconds()});
@@ -337,10 +439,10 @@ DemoResult runDemo(const DemoOptions& o, const DemoProgress& progress) {
 
   res.total_seconds = total.seconds();
   nlohmann::json j = res.toJson();
-  j["options"] = o.toJson();
+  j["options"] = optionsJson(o);
   j["command_line"] = o.command_line;
   writeFileAtomic(o.out / "demo.json", j.dump(2) + "\n");
-  markComplete(o.out, {{"written_by", "semloc demo"}, {"options", o.toJson()}});
+  markComplete(o.out, {{"written_by", "semloc demo"}, {"options", optionsJson(o)}});
   return res;
 }
 

@@ -24,6 +24,9 @@ namespace semloc {
 //   OUT/results/                  tables (Markdown, CSV, JSON) of localization and relative pose
 //   OUT/report/index.html         the self-contained report (figures and images inside it)
 //   OUT/demo.json                 settings, inputs and time per stage
+//   OUT/<learned|gt>/             --detections learned|gt: maps/, runs/, results/ of the second
+//                                 pass (boxes in dataset/<sequence>/detections_learned.json for
+//                                 learned)
 struct DemoOptions {
   std::filesystem::path out = "semloc-demo";
   bool quick = false;  // >= 60 map frames, td_yaw / iva_kibo_trans / iva_kibo_rot, 15 frames each
@@ -41,7 +44,13 @@ struct DemoOptions {
   // The learned rows of the relative-pose experiment (XFeat + mutual nearest neighbours on the
   // same pairs) when the model is found (features/model_path.h); left out with a note otherwise.
   bool learned = true;
-  std::string model = "";    // the XFeat model file ("" = the model search)
+  std::string model = "";  // the XFeat model file ("" = the model search)
+  // The boxes (pipeline/demo_detections.h): simulated (the default: every result is the
+  // simulated detector's, comparable with earlier runs), learned or gt. learned and gt run a
+  // second pass with those boxes (maps, localization, relative pose) under OUT/<detections>/,
+  // and the tables and the report show it beside the simulated pass.
+  std::string detections = "simulated";
+  std::string detector;      // learned: the ONNX detector ("" = the shipped ISS model)
   int threads = 0;           // 0 = all cores; the results do not depend on it
   bool reuse = false;        // keep OUT/dataset and OUT/maps when their settings match
   std::string command_line;  // shown in the report

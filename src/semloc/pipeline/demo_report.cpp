@@ -267,6 +267,14 @@ void addLocalizationSection(HtmlReport& rep, const DemoReportInputs& in) {
   rep.addSvg(rotationErrorCdf(rot, "Rotation error, all sequences"),
              "CDF of the rotation error per mode over every query frame.");
   for (const auto& t : tables) rep.addTable(t);
+  if (const auto& p = in.detections_pass) {
+    rep.addSection("Relocalization with " + p->label + " detections", 3);
+    rep.addParagraph(
+        "Maps, localization and the relative-pose experiment again, with the boxes of " +
+        p->source + ", beside the simulated detector's.");
+    for (const auto& t : detectionsComparisonTables(tables, p->runs.tables(), p->label))
+      rep.addTable(t);
+  }
 }
 
 // Camera position and yaw over time of one sequence (the paper's tb_yaw figures).
@@ -319,6 +327,12 @@ void addRelposeSection(HtmlReport& rep, const DemoReportInputs& in) {
     for (const auto& t : in.relpose_learned->tables()) rep.addTable(t);
   } else if (!in.learned_note.empty()) {
     rep.addParagraph(in.learned_note);
+  }
+  if (const auto& p = in.detections_pass) {
+    rep.addSection("Relative pose with " + p->label + " detections", 3);
+    for (const auto& t :
+         detectionsComparisonTables(in.relpose.tables(), p->relpose.tables(), p->label))
+      rep.addTable(t);
   }
 }
 

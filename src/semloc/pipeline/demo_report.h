@@ -10,6 +10,7 @@
 #include "semloc/localization/sequence_localizer.h"
 #include "semloc/map/sparse_map.h"
 #include "semloc/pipeline/demo.h"
+#include "semloc/pipeline/demo_detections.h"
 #include "semloc/pipeline/relpose_experiment.h"
 #include "semloc/pipeline/run_tables.h"
 #include "semloc/report/figures.h"
@@ -29,6 +30,8 @@ struct DemoReportInputs {
   // found; `learned_note` says why they are absent otherwise.
   std::optional<RelposeExperiment> relpose_learned;
   std::string learned_note;
+  // --detections learned|gt: the second pass, shown beside the simulated one.
+  std::optional<DemoDetectionsPass> detections_pass;
   std::string trajectory_sequence = "td_yaw";  // the x/y/z and yaw figures (the paper's tb_yaw)
   std::vector<MatchFigureInput> match_figures;
 };

@@ -96,6 +96,7 @@ void RelposeExperimentOptions::Check() const {
   require(!modes.empty(), "relpose experiment: no modes");
   require(max_frames >= 0, "relpose experiment: max_frames must be >= 0 (0 = every frame)");
   require(threads >= 0, "relpose experiment: threads must be >= 0 (0 = all cores)");
+  require(!detections_file.empty(), "relpose experiment: no detections file name");
   TwoViewOptions o = two_view;
   o.extractor = {};
   o.Check();
@@ -157,10 +158,9 @@ struct ExperimentData {
   std::vector<QueryJob> jobs;
 };
 
-void requireDetections(const SequenceData& s, bool semantic) {
+void requireDetections(const SequenceData& s, bool semantic, const std::string& file) {
   if (semantic && !s.detections)
-    throw InputError((s.dir / "detections.json").string() +
-                     ": not found (modes pre/post need detections)");
+    throw InputError((s.dir / file).string() + ": not found (modes pre/post need detections)");
 }
 
 // The survey frame of each map frame (by key), which must have a true pose.
@@ -194,11 +194,11 @@ std::vector<std::string> querySequenceNames(const fs::path& dataset_dir,
   return names;
 }
 
-SequenceData readQuerySequence(const fs::path& dir, bool semantic) {
+SequenceData readQuerySequence(const fs::path& dir, bool semantic, const std::string& detections) {
   if (!fs::is_directory(dir)) throw InputError(dir.string() + ": sequence folder not found");
-  SequenceData s = readSequence(dir, {.require_groundtruth = true});
+  SequenceData s = readSequence(dir, {.detections_file = detections, .require_groundtruth = true});
   if (!s.camera) throw InputError(s.dir.string() + ": no calibration for gray/");
-  requireDetections(s, semantic);
+  requireDetections(s, semantic, detections);
   for (const auto& f : s.frames)
     if (!f.T_world_cam)
       throw InputError((s.dir / "groundtruth.txt").string() + ": no pose for timestamp " +
@@ -209,11 +209,14 @@ SequenceData readQuerySequence(const fs::path& dir, bool semantic) {
 ExperimentData readExperimentData(const SparseMap& map, const fs::path& dataset_dir,
                                   const RelposeExperimentOptions& options, bool semantic) {
   ExperimentData d;
-  d.survey = readSequence(dataset_dir / kMapSequenceName, {.require_groundtruth = true});
-  requireDetections(d.survey, semantic);
+  const std::string& file = options.detections_file;
+  d.survey = readSequence(dataset_dir / kMapSequenceName,
+                          {.detections_file = file, .require_groundtruth = true});
+  requireDetections(d.survey, semantic, file);
   d.survey_of_frame = surveyFramesOfMap(map, d.survey);
   d.names = querySequenceNames(dataset_dir, options);
-  for (const auto& n : d.names) d.seqs.push_back(readQuerySequence(dataset_dir / n, semantic));
+  for (const auto& n : d.names)
+    d.seqs.push_back(readQuerySequence(dataset_dir / n, semantic, file));
   for (size_t s = 0; s < d.seqs.size(); ++s)
     for (size_t f : pickFrames(d.seqs[s].frames.size(), options.max_frames))
       d.jobs.push_back({s, f});

@@ -37,6 +37,9 @@ struct RelposeExperimentOptions {
   // (<sequence>/gray/<ts>.png, map_survey/gray/<ts>.png), as in hloc_pairs.txt, which
   // writeRelposeTables writes for hloc's matcher. Retrieval still uses the map's extractor.
   std::optional<HlocMatchFiles> hloc;
+  // The detections file of every sequence folder (map survey and queries): detections.json (the
+  // simulated detector), detections_gt.json, or another detector's output there.
+  std::string detections_file = "detections.json";
 
   void Check() const;  // throws OptionError
 };
