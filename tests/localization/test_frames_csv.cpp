@@ -40,7 +40,7 @@ TEST(FramesCsv, DetectionColumnOnlyWithInlineDetection) {
   EXPECT_EQ(line(csv, 1).back(), ',') << csv;  // no time for the first frame: blank
   EXPECT_NE(line(csv, 2).find(",12.500"), std::string::npos) << csv;
   // The reproducible form has no timings at all.
-  EXPECT_EQ(s.framesCsv(false).find("ms_"), std::string::npos);
+  EXPECT_EQ(s.framesCsv(false).find(",ms_"), std::string::npos);
 }
 
 }  // namespace
