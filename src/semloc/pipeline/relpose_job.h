@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "semloc/io/image_pairs.h"
 #include "semloc/pipeline/hloc_pairs.h"
 #include "semloc/pipeline/relpose_stats.h"
 #include "semloc/pipeline/two_view.h"
@@ -30,9 +31,6 @@ struct RelposeJob {
   std::filesystem::path out_dir;
   bool draw = false;  // write <out>/draw/<a>__<b>.png per pair
 };
-
-// Reads a pairs file: "image_a image_b" per line ('#' comments allowed).
-std::vector<std::pair<std::string, std::string>> readPairs(const std::filesystem::path& path);
 
 struct RelposePairRecord {
   std::string image_a, image_b;
