@@ -11,8 +11,8 @@ set(SEMLOC_FUZZ_SMOKE_MUTATIONS 3000 CACHE STRING "Mutated inputs per target in 
 file(GLOB SEMLOC_FUZZ_TARGETS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/targets/*.cpp)
 
 # Each target links only the layer of its parser (the fuzz build compiles no more than that):
-# io (with camera, semantic, features below it), or map for map_* targets, which also seal
-# payloads in the protobuf envelope and so see the generated schema.
+# io (with camera, semantic, features below it), map for map_* targets, which also seal payloads
+# in the protobuf envelope and so see the generated schema, or detection for model_card_json.
 function(semloc_fuzz_links target layer)
   target_link_libraries(${target} PRIVATE semloc_${layer} semloc_warnings protobuf::libprotobuf)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -28,6 +28,8 @@ foreach(source ${SEMLOC_FUZZ_TARGETS})
   set(layer io)
   if(name MATCHES "^map_")
     set(layer map)
+  elseif(name MATCHES "^model_card")
+    set(layer detection)
   endif()
   add_executable(fuzz_smoke_${name} ${source} smoke_driver.cpp)
   semloc_fuzz_links(fuzz_smoke_${name} ${layer})

@@ -1,13 +1,17 @@
 // Writes the binary seed corpora: a tiny hand-made map (two frames, three keypoints each, one
 // landmark, float or binary descriptors) as a whole file (map_file/) and as its bare payload
 // (map_payload/), the same as Astrobee sparse maps (astrobee_map/: SURF, and ORGBRISK with a
-// tiny DBoW2 vocabulary), and a 16x12 gray image as PNG and JPEG (image_header/).
+// tiny DBoW2 vocabulary), a 16x12 gray image as PNG and JPEG (image_header/), and a tiny COLMAP
+// model, text and binary, its three files joined as fuzz_colmap.h reads them (colmap_text/,
+// colmap_binary/).
 // Usage: fuzz_make_seeds CORPUS_ROOT
 #include <cstdio>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
+#include "fuzz_colmap.h"
+#include "semloc/io/colmap_model.h"
 #include "semloc/map/astrobee_map.h"
 #include "semloc/map/map.pb.h"
 #include "semloc/map/map_file.h"
@@ -79,6 +83,38 @@ semloc::AstrobeeMap tinyAstrobeeMap(bool binary) {
   return a;
 }
 
+// A tiny COLMAP model: one camera, two images seeing one point (each with an unmatched 2D point).
+semloc::ColmapModel tinyColmap() {
+  semloc::ColmapModel m;
+  m.cameras[1] = {1, "SIMPLE_RADIAL", 64, 48, {50, 32, 24, 0.01}};
+  for (uint32_t id : {1u, 2u}) {
+    semloc::ColmapImage im;
+    im.id = id;
+    im.t_cam_world = Eigen::Vector3d(-0.1 * id, 0, 0);
+    im.camera_id = 1;
+    im.name = "gray/" + std::to_string(id) + ".png";
+    im.points = {{10.5, 20.5, 7}, {30, 40, -1}};
+    m.images[id] = im;
+  }
+  semloc::ColmapPoint3D p;
+  p.id = 7;
+  p.xyz = {0.05, 0.1, 2.0};
+  p.error = 0.5;
+  p.track = {{1, 0}, {2, 0}};
+  m.points[7] = p;
+  return m;
+}
+
+// The three files of a COLMAP model folder as one fuzz input (fuzz_colmap.h).
+std::string joinedColmap(const std::filesystem::path& dir, const std::string& ext) {
+  std::string out;
+  for (const char* name : {"cameras", "images", "points3D"}) {
+    if (!out.empty()) out += semloc::fuzz::kColmapSplit;
+    out += semloc::readFile(dir / (name + ext));
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -102,5 +138,12 @@ int main(int argc, char** argv) {
       image.at<uint8_t>(y, x) = static_cast<uint8_t>(13 * x + 7 * y);
   semloc::writeImageAtomic(root / "image_header" / "small.png", image);
   semloc::writeImageAtomic(root / "image_header" / "small.jpg", image);
+  const auto scratch = semloc::fuzz::scratchDir();
+  semloc::writeColmapText(scratch / "txt", tinyColmap());
+  semloc::writeColmapBinary(scratch / "bin", tinyColmap());
+  semloc::writeFileAtomic(root / "colmap_text" / "tiny.txt", joinedColmap(scratch / "txt", ".txt"));
+  semloc::writeFileAtomic(root / "colmap_binary" / "tiny.bin",
+                          joinedColmap(scratch / "bin", ".bin"));
+  std::filesystem::remove_all(scratch);
   return 0;
 }
