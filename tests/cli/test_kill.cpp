@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -79,6 +80,20 @@ bool runAndKill(const std::string& args, double delay) {
   return WIFSIGNALED(status);
 }
 
+// A features CSV (features --out) is complete when it ends with a line and every row has the
+// header's columns.
+std::string checkFeaturesCsv(const std::string& text) {
+  if (text.back() != '\n') return "does not end with a line";
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  const auto columns = std::count(line.begin(), line.end(), ',');
+  for (int row = 1; std::getline(in, line); ++row)
+    if (std::count(line.begin(), line.end(), ',') != columns)
+      return "row " + std::to_string(row) + " has not the header's columns";
+  return "";
+}
+
 // "" when `path` is complete and valid, else what is wrong with it.
 std::string checkFile(const fs::path& path) {
   const std::string name = path.filename().string(), ext = path.extension().string();
@@ -98,6 +113,8 @@ std::string checkFile(const fs::path& path) {
       if (text.find("</html>") == std::string::npos) return "no </html>";
     } else if (ext == ".svg") {
       if (text.find("</svg>") == std::string::npos) return "no </svg>";
+    } else if (text.rfind("x,y,size,angle,", 0) == 0) {
+      return checkFeaturesCsv(text);
     } else if (ext == ".csv" || ext == ".md" || ext == ".txt") {
       if (text.empty() || text.back() != '\n') return "does not end with a line";
     }
@@ -151,6 +168,31 @@ struct KillFixture {
     return "localize --map " + (dir / "tiny.map").string() + " --sequence " +
            (dir / "data" / "td_yaw").string() + " --mode semantic-fallback --threads 2 --out " +
            out.string();
+  }
+  // The relative-pose experiment on the tiny dataset (eval --relpose).
+  std::string evalArgs(const fs::path& out) const {
+    return "eval --relpose --map " + (dir / "tiny.map").string() + " --dataset " +
+           (dir / "data").string() + " --threads 2 --out " + out.string();
+  }
+  // relpose --draw over consecutive frames of the sequence (pairs written once, beside it).
+  std::string relposeArgs(const fs::path& out) const {
+    const fs::path seq = dir / "data" / "td_yaw", pairs = dir / "pairs.txt";
+    if (!fs::exists(pairs)) {
+      const auto list = readImageList(seq / "gray.txt");
+      std::string text;
+      for (size_t k = 1; k < list.size(); ++k)
+        text += list[k - 1].second + " " + list[k].second + "\n";
+      writeFileAtomic(pairs, text);
+    }
+    return "relpose --pairs " + pairs.string() + " --images " + seq.string() + " --detections " +
+           (seq / "detections.json").string() + " --poses " + (seq / "groundtruth.txt").string() +
+           " --mode post --draw --out " + out.string();
+  }
+  // features --out on one image of the sequence, repeated so that it runs long enough to kill.
+  std::string featuresArgs(const fs::path& out) const {
+    const auto list = readImageList(dir / "data" / "td_yaw" / "gray.txt");
+    return "features " + (dir / "data" / "td_yaw" / list.front().second).string() +
+           " --features surf --repeat 40 --out " + out.string();
   }
   std::string synth_args;
 };
@@ -219,6 +261,21 @@ TEST(KillTest, SynthLeavesAnIncompleteDatasetThatReadersRefuse) {
                               (fixture().dir / "refused.map").string());
   EXPECT_NE(m.code, 0) << m.output;
   EXPECT_FALSE(fs::exists(fixture().dir / "refused.map"));
+}
+
+TEST(KillTest, EvalRelposeLeavesNoBrokenTable) {
+  const fs::path out = fixture().dir / "kill_eval";
+  killAndRerun(fixture().evalArgs(out), out, 4, 1905, false);
+}
+
+TEST(KillTest, RelposeLeavesNoBrokenFile) {
+  const fs::path out = fixture().dir / "kill_relpose";
+  killAndRerun(fixture().relposeArgs(out), out, 4, 1906, false);
+}
+
+TEST(KillTest, FeaturesOutLeavesNoBrokenCsv) {
+  const fs::path out = fixture().dir / "kill_features" / "f.csv";
+  killAndRerun(fixture().featuresArgs(out), out, 4, 1907, false);
 }
 
 // demo --quick, killed three times during its first stages (each restart with --reuse keeps
