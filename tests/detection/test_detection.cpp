@@ -8,6 +8,7 @@
 #include "semloc/detection/model_card.h"
 #include "semloc/detection/nms.h"
 #include "semloc/util/error.h"
+#include "support/input_error.h"
 
 namespace semloc {
 namespace {
@@ -44,6 +45,32 @@ TEST(ModelCard, ContradictionsNameTheCard) {
   auto s = cardJson("fastestdet", 3);
   s["static"] = {"sofa"};
   EXPECT_THROW(modelCardFromJson(s, "c.json"), InputError);
+}
+
+// Numbers beyond their type's range are refused before any cast (nlohmann's get<int>() and
+// get<float>() cast them unchecked: undefined behaviour, and a pad value of inf was accepted).
+TEST(ModelCard, OutOfRangeNumbersAreRefusedBeforeTheirCast) {
+  auto message = [](const nlohmann::json& j) {
+    return test::inputErrorMessage([&] { modelCardFromJson(j, "card.json"); });
+  };
+  auto width = cardJson("fastestdet", 3);
+  width["input"]["width"] = 1e20;
+  EXPECT_NE(message(width).find("card.json: input width"), std::string::npos) << message(width);
+  auto half = cardJson("fastestdet", 3);
+  half["input"]["height"] = 32.5;
+  EXPECT_NE(message(half).find("input height"), std::string::npos) << message(half);
+  auto pad = cardJson("single-stage-rows", 3);
+  pad["input"]["pad_value"] = 1e300;
+  EXPECT_NE(message(pad).find("pad_value must be in [0, 255]"), std::string::npos) << message(pad);
+  auto shape = cardJson("fastestdet", 3);
+  shape["output"] = {{"shape", {1, 1e20, 4, 4}}};
+  EXPECT_NE(message(shape).find("output shape"), std::string::npos) << message(shape);
+  shape["output"] = {{"shape", 8}};
+  EXPECT_NE(message(shape).find("output shape must be an array"), std::string::npos);
+  auto ok = cardJson("single-stage-rows", 3);
+  ok["input"]["pad_value"] = 0;
+  ok["output"] = {{"shape", {1, 100, 8}}};
+  EXPECT_EQ(message(ok), "");
 }
 
 TEST(ModelCard, ClassSetsBeyondSixtyFourIds) {

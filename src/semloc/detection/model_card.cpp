@@ -1,10 +1,13 @@
 #include "semloc/detection/model_card.h"
 
+#include <climits>
+#include <cmath>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
+#include "semloc/util/json_number.h"
 
 namespace semloc {
 
@@ -68,13 +71,18 @@ DecoderFamily decoderFromName(const std::string& n, const std::string& src) {
 
 InputSpec inputSpec(const nlohmann::json& in, const std::string& src) {
   InputSpec s;
-  s.width = in.at("width").get<int>();
-  s.height = in.at("height").get<int>();
+  // Integers through jsonInt and the border checked before its cast to float: nlohmann's
+  // get<int>() / get<float>() cast 1e20 unchecked (undefined behaviour; seen while writing the
+  // model_card_json fuzz target).
+  s.width = jsonInt(in.at("width"), src + ": input width", 1, 4096);
+  s.height = jsonInt(in.at("height"), src + ": input height", 1, 4096);
   const std::string resize = in.value("resize", "stretch");
   if (resize != "stretch" && resize != "letterbox")
     throw InputError(src + ": input resize must be stretch | letterbox");
   s.letterbox = resize == "letterbox";
-  s.pad_value = in.value("pad_value", s.pad_value);
+  const double pad = in.value("pad_value", double{s.pad_value});
+  if (!(pad >= 0 && pad <= 255)) throw InputError(src + ": input pad_value must be in [0, 255]");
+  s.pad_value = static_cast<float>(pad);
   const std::string color = in.value("color", "bgr");
   if (color != "bgr" && color != "rgb") throw InputError(src + ": input color must be bgr | rgb");
   s.rgb = color == "rgb";
@@ -100,7 +108,11 @@ ModelCard modelCardFromJson(const nlohmann::json& j, const fs::path& source) {
     c.input = inputSpec(j.at("input"), src);
     if (j.contains("output")) {
       const auto& o = j.at("output");
-      if (o.contains("shape")) c.output_shape = o.at("shape").get<std::vector<int>>();
+      if (o.contains("shape")) {
+        if (!o.at("shape").is_array()) throw InputError(src + ": output shape must be an array");
+        for (const auto& d : o.at("shape"))
+          c.output_shape.push_back(jsonInt(d, src + ": output shape", 1, INT_MAX));
+      }
       c.objectness = o.value("objectness", c.objectness);
       c.transposed = o.value("transposed", c.transposed);
     }
