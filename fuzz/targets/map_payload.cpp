@@ -1,8 +1,10 @@
 // Fuzz target: the payload of a map file (the MapData message). The harness seals the mutated
 // payload in a valid envelope with its checksum recomputed (FNV-1a 64, as map_file.cpp), so every
 // input reaches the payload parser and the map's validation; a map that parses must also
-// survive a save/load round trip and answer a retrieval query.
+// survive a save/load round trip, answer a retrieval query and convert to an Astrobee map (or
+// be refused with an InputError: features Astrobee's tools do not read).
 #include "fuzz_input.h"
+#include "semloc/map/astrobee_map.h"
 #include "semloc/map/map.pb.h"
 #include "semloc/map/map_file.h"
 
@@ -32,6 +34,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     semloc::parseMap(semloc::serializeMap(map), "round trip");
     if (!map.frames.empty() && !map.vocabulary.empty())
       map.queryFrames(map.frames.front().descriptors, 2);
+    semloc::mapToAstrobee(map, "fuzz.map");
   });
   return 0;
 }

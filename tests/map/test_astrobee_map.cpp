@@ -489,5 +489,32 @@ TEST_F(AstrobeeMapTest, BuiltMapExportsAndReimports) {
   EXPECT_GE(rate[1], rate[0] - 0.2);
 }
 
+// The Astrobee record a map keeps in its build settings is outside input (a map file): its
+// integers are refused beyond int's range instead of cast unchecked (undefined behaviour).
+TEST(AstrobeeRecord, WideNumbersAreRefusedNotCast) {
+  SparseMap m;
+  m.extractor.name = "surf";
+  m.camera.width = 64;
+  m.camera.height = 48;
+  m.camera.fx = m.camera.fy = 50;
+  for (const char* key : {"histogram_equalization", "orgbrisk_threshold"}) {
+    m.build = {{"astrobee", {{key, 1e20}}}};
+    try {
+      mapToAstrobee(m, "wide.map");
+      ADD_FAILURE() << key << " 1e20 was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("wide.map: Astrobee record ") + key),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  m.build = {{"astrobee", {{"undistorted_size", {1e20, 48}}}}};
+  EXPECT_THROW(mapToAstrobee(m, "wide.map"), InputError);
+  m.build = {{"astrobee", {{"histogram_equalization", 1}, {"undistorted_size", {70, 50}}}}};
+  const AstrobeeMap a = mapToAstrobee(m, "ok.map");
+  EXPECT_EQ(a.histogram_equalization, 1);
+  EXPECT_EQ(a.camera.undistorted_width, 70);
+}
+
 }  // namespace
 }  // namespace semloc

@@ -11,6 +11,7 @@
 #include "semloc/map/image_pairs.h"
 #include "semloc/map/landmark_labels.h"
 #include "semloc/util/error.h"
+#include "semloc/util/json_number.h"
 #include "semloc/util/statistics.h"
 
 namespace semloc {
@@ -335,13 +336,17 @@ AstrobeeFrame frameToAstrobee(const MapFrame& f, const Camera& camera) {
 // What an imported map's build record kept of its Astrobee header (astrobeeInfo).
 void restoreAstrobeeInfo(const nlohmann::json& j, AstrobeeMap& a, const std::string& source) {
   try {
-    a.histogram_equalization = j.value("histogram_equalization", 2);
+    // Integers through jsonInt: nlohmann's get<int>() casts 1e20 unchecked (undefined behaviour).
+    const std::string what = source + ": Astrobee record ";
+    a.histogram_equalization =
+        jsonIntOr(j, "histogram_equalization", 2, what + "histogram_equalization");
     if (j.contains("undistorted_size") && j["undistorted_size"].is_array() &&
         j["undistorted_size"].size() == 2) {
-      a.camera.undistorted_width = j["undistorted_size"][0].get<int>();
-      a.camera.undistorted_height = j["undistorted_size"][1].get<int>();
+      a.camera.undistorted_width = jsonInt(j["undistorted_size"][0], what + "width", 0);
+      a.camera.undistorted_height = jsonInt(j["undistorted_size"][1], what + "height", 0);
     }
-    if (j.contains("orgbrisk_threshold")) a.orgbrisk_threshold = j["orgbrisk_threshold"].get<int>();
+    if (j.contains("orgbrisk_threshold"))
+      a.orgbrisk_threshold = jsonInt(j["orgbrisk_threshold"], what + "orgbrisk_threshold");
     if (j.contains("descriptor_name")) a.descriptor_name = j["descriptor_name"].get<std::string>();
   } catch (const nlohmann::json::exception& e) {
     throw InputError(source + ": bad Astrobee record in the map's build settings: " + e.what());

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "semloc/io/image_pairs.h"
+#include "semloc/io/pairs_file.h"
 #include "semloc/pipeline/hloc_pairs.h"
 #include "semloc/pipeline/relpose_stats.h"
 #include "semloc/pipeline/two_view.h"

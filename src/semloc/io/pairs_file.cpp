@@ -1,4 +1,4 @@
-#include "semloc/io/image_pairs.h"
+#include "semloc/io/pairs_file.h"
 
 #include <sstream>
 

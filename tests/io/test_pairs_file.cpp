@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "semloc/io/image_pairs.h"
+#include "semloc/io/pairs_file.h"
 #include "semloc/util/atomic_file.h"
 #include "support/input_error.h"
 #include "support/test_paths.h"

@@ -1,5 +1,5 @@
 // Fuzz target: a pairs file (relpose --pairs; hloc's pairs text, "image_a image_b" a line).
-#include "semloc/io/image_pairs.h"
+#include "semloc/io/pairs_file.h"
 
 #include "fuzz_input.h"
 
