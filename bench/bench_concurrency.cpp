@@ -4,7 +4,11 @@
 // The sequence's images and detections are loaded first; query i is frame i mod frames with
 // seed mixSeed(seed, i), taken by the threads from a shared counter. Each N's results are
 // compared field by field with N = 1 (pose to the last bit). RSS is /proc/self/status VmRSS,
-// read when the 200th query finishes and after the last one.
+// read when the 200th query finishes, when half the queries are done and after the last one;
+// beside it glibc's heap (mallinfo2): the bytes in use (a leak grows them) and the bytes the
+// allocator holds from the system over all its arenas (what RSS sees of the heap).
+#include <malloc.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -35,6 +39,16 @@ long rssKb() {
   return -1;
 }
 
+struct Memory {
+  long rss_kb = -1;
+  double heap_used_mb = 0, heap_held_mb = 0;
+};
+
+Memory memoryNow() {
+  const struct mallinfo2 m = mallinfo2();
+  return {rssKb(), (m.uordblks + m.hblkhd) / 1048576.0, (m.arena + m.hblkhd) / 1048576.0};
+}
+
 bool same(const LocalizationResult& a, const LocalizationResult& b) {
   return a.success == b.success && a.inliers == b.inliers && a.matches == b.matches &&
          a.keypoints == b.keypoints && a.candidates == b.candidates && a.match_set == b.match_set &&
@@ -44,7 +58,7 @@ bool same(const LocalizationResult& a, const LocalizationResult& b) {
 struct Run {
   std::vector<LocalizationResult> results;
   double seconds = 0;
-  long rss_at_200 = -1, rss_end = -1;
+  Memory at_200, at_half, at_end;
 };
 
 Run runThreads(const Localizer& loc, const std::vector<cv::Mat>& images,
@@ -57,14 +71,16 @@ Run runThreads(const Localizer& loc, const std::vector<cv::Mat>& images,
     for (int i; (i = next.fetch_add(1)) < queries;) {
       const size_t f = static_cast<size_t>(i) % images.size();
       r.results[i] = loc.localize(images[f], dets[f], mixSeed(loc.options().seed, i));
-      if (done.fetch_add(1) + 1 == std::min(200, queries)) r.rss_at_200 = rssKb();
+      const int finished = done.fetch_add(1) + 1;
+      if (finished == std::min(200, queries)) r.at_200 = memoryNow();
+      if (finished == queries / 2) r.at_half = memoryNow();
     }
   };
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) pool.emplace_back(work);
   for (auto& t : pool) t.join();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  r.rss_end = rssKb();
+  r.at_end = memoryNow();
   return r;
 }
 
@@ -113,17 +129,28 @@ int main(int argc, char** argv) {
     std::printf("%s, %zu map frames, %zu landmarks, %zu query images, %d queries, mode %s\n",
                 argv[2], map.frames.size(), map.landmarks.size(), images.size(), queries,
                 localizationModeName(o.mode).c_str());
-    std::printf("%8s %10s %10s %14s %16s %10s\n", "threads", "seconds", "queries/s", "RSS@200 (MB)",
-                "growth 200-end", "identical");
+    std::printf("%8s %9s %10s %9s %18s %18s %18s %10s\n", "threads", "seconds", "queries/s",
+                "RSS@200", "RSS +200..half..end", "heap used +..+", "heap held +..+", "identical");
     std::vector<LocalizationResult> reference;
     for (const int n : thread_counts) {
       const Run r = runThreads(loc, images, dets, queries, n);
       if (reference.empty()) reference = r.results;
       bool identical = true;
       for (int i = 0; i < queries; ++i) identical = identical && same(r.results[i], reference[i]);
-      std::printf("%8d %10.2f %10.2f %14.1f %13.2f MB %10s\n", n, r.seconds, queries / r.seconds,
-                  r.rss_at_200 / 1024.0, (r.rss_end - r.rss_at_200) / 1024.0,
-                  identical ? "yes" : "NO");
+      // Growth in MB from query 200 to half the queries, and from there to the end.
+      auto growth = [&](double a, double b, double c) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%+.2f %+.2f", b - a, c - b);
+        return std::string(buf);
+      };
+      const double kb = 1024.0;
+      std::printf(
+          "%8d %9.2f %10.2f %9.1f %18s %18s %18s %10s\n", n, r.seconds, queries / r.seconds,
+          r.at_200.rss_kb / kb,
+          growth(r.at_200.rss_kb / kb, r.at_half.rss_kb / kb, r.at_end.rss_kb / kb).c_str(),
+          growth(r.at_200.heap_used_mb, r.at_half.heap_used_mb, r.at_end.heap_used_mb).c_str(),
+          growth(r.at_200.heap_held_mb, r.at_half.heap_held_mb, r.at_end.heap_held_mb).c_str(),
+          identical ? "yes" : "NO");
       if (!identical) return 1;
     }
   } catch (const std::exception& e) {
