@@ -226,6 +226,22 @@ TEST_F(MapBuildTest, LandmarkKeypointsOnlyKeepsWhatLocalizationReads) {
   // Localizing against it gives the same results: Localization.LandmarkKeypointsOnlyMapGives...
 }
 
+// A string field with invalid UTF-8 (proto3 refuses it) is an InputError naming the file, and
+// the library prints nothing: libprotobuf's own complaint to stderr is silenced.
+TEST_F(MapBuildTest, InvalidUtf8IsAnErrorAndNothingIsPrinted) {
+  SparseMap map = result_->map;
+  map.keep = "all\xff";  // serialized as it is (libprotobuf complains while writing, not here)
+  const std::string bytes = serializeMap(map);
+  ::testing::internal::CaptureStderr();
+  try {
+    parseMap(bytes, "utf8.map");
+    ADD_FAILURE() << "invalid UTF-8 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("utf8.map"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+}
+
 TEST_F(MapBuildTest, CorruptFilesFailCleanly) {
   const std::string bytes = serializeMap(result_->map);
   // Truncated.

@@ -1,5 +1,7 @@
 #include "semloc/map/map_file.h"
 
+#include <google/protobuf/stubs/logging.h>
+
 #include <utility>
 
 #include "semloc/map/map_proto.h"
@@ -41,6 +43,7 @@ VocabularyTree readVocabulary(const StreamOpener& open, const std::string& sourc
   const Envelope e =
       readEnvelope(open, kVocabMagic, "vocabulary", source, kMapFormatVersionNarrowLabels);
   proto::VocabularyData p;
+  const google::protobuf::LogSilencer quiet;  // as readMapPayload: errors are InputErrors
   if (!p.ParseFromString(readPayload(open, e, source)))
     fail(source, "vocabulary payload cannot be parsed");
   VocabularyTree t = fromProto(p, source);

@@ -4,6 +4,7 @@
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
+#include <google/protobuf/stubs/logging.h>
 #include <google/protobuf/wire_format_lite.h>
 
 #include <algorithm>
@@ -235,6 +236,9 @@ Envelope readEnvelope(const StreamOpener& open, const std::string& magic, const 
 
 SparseMap readMapPayload(const StreamOpener& open, const Envelope& envelope,
                          const std::string& source, const MapLoadOptions& options) {
+  // libprotobuf would print its own complaints (invalid UTF-8 in a string field) to stderr; the
+  // failure reaches the caller as an InputError instead, and the library prints nothing.
+  const google::protobuf::LogSilencer quiet;
   MapPayloadAssembler map(source, options);
   if (envelope.payload_offset >= 0) {
     PayloadStream s = openPayload(open, envelope, source);
