@@ -51,8 +51,8 @@ std::function<void()> addExtractorOptions(CLI::App* cmd, std::string& name, int&
 std::function<void()> addModelOption(CLI::App* cmd, std::string& model, const std::string& name,
                                      MatcherOptions* matcher) {
   cmd->add_option("--model", model,
-                  "xfeat: the ONNX model file (default: $SEMLOC_MODELS/, models/, "
-                  "../shared/models/, then the configured shared folder's models/)");
+                  "xfeat: the ONNX model file (default: xfeat_640x480.onnx in $SEMLOC_MODELS, "
+                  "then in share/semloc/models beside the executable)");
   return [cmd, &name, matcher] {
     if (!matcher || name != "xfeat") return;
     const CLI::Option* ratio = cmd->get_option_no_throw("--ratio");

@@ -90,8 +90,8 @@ void registerDemo(CLI::App& app) {
                 "out with a message when the model is not found)")
       ->capture_default_str();
   cmd->add_option("--model", o.model,
-                  "The XFeat ONNX model (default: $SEMLOC_MODELS/, models/, ../shared/models/, "
-                  "the configured shared folder's models/)");
+                  "The XFeat ONNX model (default: xfeat_640x480.onnx in $SEMLOC_MODELS, then in "
+                  "share/semloc/models beside the executable)");
   cmd->add_option("--detections", o.detections,
                   "The boxes of maps, localization and relative pose: simulated (the dataset's "
                   "simulated detector), or also a second pass beside it with learned (a detector "

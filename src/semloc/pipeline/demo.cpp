@@ -264,7 +264,8 @@ std::optional<RelposeExperiment> relposeLearned(const DemoOptions& o, const Spar
   if (!o.learned || full.extractor.learned()) return std::nullopt;
   if (!modelAvailable(xfeat::kModelFileName, o.model)) {
     note = "XFeat model " + std::string(xfeat::kModelFileName) +
-           " not found (--model, $SEMLOC_MODELS, models/, ../shared/models/): the learned rows "
+           " not found (--model, $SEMLOC_MODELS, share/semloc/models beside the executable): "
+           "the learned rows "
            "of the relative-pose experiment are left out.";
     return std::nullopt;
   }
