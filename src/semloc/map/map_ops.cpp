@@ -17,6 +17,24 @@ nlohmann::json classMaskJson(const LabelSet& m) {
 
 }  // namespace
 
+MapFrame frameSubset(const MapFrame& frame, const std::vector<int>& rows) {
+  MapFrame out;
+  out.name = frame.name;
+  out.timestamp_ns = frame.timestamp_ns;
+  out.T_world_cam = frame.T_world_cam;
+  if (!rows.empty())
+    out.descriptors.create(static_cast<int>(rows.size()), frame.descriptors.cols,
+                           frame.descriptors.type());
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const int i = rows[r];
+    out.keypoints.push_back(frame.keypoints[i]);
+    out.labels.push_back(frame.labels[i]);
+    out.landmark.push_back(frame.landmark[i]);
+    frame.descriptors.row(i).copyTo(out.descriptors.row(static_cast<int>(r)));
+  }
+  return out;
+}
+
 SparseMap pruneMap(const SparseMap& map, const LabelSet& class_mask, const std::string& keep_name) {
   SparseMap out;
   out.camera = map.camera;
@@ -51,26 +69,11 @@ SparseMap pruneMap(const SparseMap& map, const LabelSet& class_mask, const std::
     out.landmarks.push_back(std::move(nl));
   }
   for (size_t fi = 0; fi < map.frames.size(); ++fi) {
-    const auto& f = map.frames[fi];
-    MapFrame nf;
-    nf.name = f.name;
-    nf.timestamp_ns = f.timestamp_ns;
-    nf.T_world_cam = f.T_world_cam;
     std::vector<int> rows;
-    for (size_t i = 0; i < f.size(); ++i) {
-      if (kp_new[fi][i] < 0) continue;
-      nf.keypoints.push_back(f.keypoints[i]);
-      nf.labels.push_back(f.labels[i]);
-      const int l = f.landmark[i];
-      nf.landmark.push_back(l >= 0 ? lm_new[l] : -1);
-      rows.push_back(static_cast<int>(i));
-    }
-    if (!rows.empty()) {
-      nf.descriptors.create(static_cast<int>(rows.size()), f.descriptors.cols,
-                            f.descriptors.type());
-      for (size_t r = 0; r < rows.size(); ++r)
-        f.descriptors.row(rows[r]).copyTo(nf.descriptors.row(static_cast<int>(r)));
-    }
+    for (size_t i = 0; i < kp_new[fi].size(); ++i)
+      if (kp_new[fi][i] >= 0) rows.push_back(static_cast<int>(i));
+    MapFrame nf = frameSubset(map.frames[fi], rows);
+    for (int& l : nf.landmark) l = l >= 0 ? lm_new[l] : -1;
     out.frames.push_back(std::move(nf));
   }
   // Observations of dropped landmarks were unlinked above; links of kept landmarks whose

@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "semloc/map/map_ops.h"
 #include "semloc/map/map_proto.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
@@ -155,20 +156,7 @@ class MapPayloadAssembler {
         map[k] = static_cast<int>(keep.size());
         keep.push_back(static_cast<int>(k));
       }
-    MapFrame c;
-    c.name = std::move(f.name);
-    c.timestamp_ns = f.timestamp_ns;
-    c.T_world_cam = f.T_world_cam;
-    if (!keep.empty())
-      c.descriptors =
-          cv::Mat(static_cast<int>(keep.size()), f.descriptors.cols, f.descriptors.type());
-    for (size_t i = 0; i < keep.size(); ++i) {
-      c.keypoints.push_back(f.keypoints[keep[i]]);
-      c.labels.push_back(f.labels[keep[i]]);
-      c.landmark.push_back(f.landmark[keep[i]]);
-      f.descriptors.row(keep[i]).copyTo(c.descriptors.row(static_cast<int>(i)));
-    }
-    f = std::move(c);
+    f = frameSubset(f, keep);
     return map;
   }
 
