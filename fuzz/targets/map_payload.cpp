@@ -8,19 +8,7 @@
 #include "semloc/map/astrobee_map.h"
 #include "semloc/map/map.pb.h"
 #include "semloc/map/map_file.h"
-
-namespace {
-
-uint64_t fnv1a64(std::string_view s) {
-  uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
-
-}  // namespace
+#include "semloc/map/map_stream.h"  // fnv1a64, the envelope's checksum
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   semloc::proto::MapFile f;
@@ -28,7 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   f.set_version(semloc::kMapFormatVersion);
   f.set_kind("map");
   f.set_payload(std::string(semloc::fuzz::asText(data, size)));
-  f.set_checksum(fnv1a64(f.payload()));
+  f.set_checksum(semloc::fnv1a64(f.payload().data(), f.payload().size()));
   const std::string bytes = f.SerializeAsString();
   semloc::fuzz::expectCleanErrors([&] {
     semloc::MapLoadOptions compact;
