@@ -18,7 +18,15 @@ set(SEMLOC_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "Folder with the shared test data (seeds/, data/, models/); tests skip what is absent")
 include(GNUInstallDirs)
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d flann calib3d dnn)
+# The library and semloc use no OpenCV image codecs (src/semloc/util/image_codec.h): Debian's
+# libopencv-imgcodecs pulls in GDAL and about 80 other libraries. Tests and benchmarks compare
+# against it and link it themselves (opencv_imgcodecs).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc features2d flann calib3d dnn)
+find_package(OpenCV 4 REQUIRED COMPONENTS imgcodecs)
+set(SEMLOC_OPENCV_LIBS opencv_core opencv_imgproc opencv_features2d opencv_flann opencv_calib3d
+    opencv_dnn)
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -7,7 +7,6 @@
 // Usage: fuzz_make_seeds CORPUS_ROOT
 #include <cstdio>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 #include <string>
 
 #include "fuzz_colmap.h"

@@ -5,7 +5,8 @@ file(GLOB_RECURSE SEMLOC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 # package/: the install and package checks, with their own programs (package/package.cmake).
 list(FILTER SEMLOC_TEST_SOURCES EXCLUDE REGEX "/tests/package/")
 add_executable(semloc_tests ${SEMLOC_TEST_SOURCES})
-target_link_libraries(semloc_tests PRIVATE semloc semloc_warnings GTest::gtest GTest::gtest_main)
+target_link_libraries(semloc_tests PRIVATE semloc semloc_warnings GTest::gtest GTest::gtest_main
+                                           opencv_imgcodecs)
 target_include_directories(semloc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The generated Astrobee map classes (tests write Astrobee maps with them).
 target_include_directories(semloc_tests SYSTEM PRIVATE

@@ -1,6 +1,6 @@
 // Fuzz target: an image file. semloc's own PNG/JPEG header reader (the size limit is checked
-// before decoding) on every input, then the whole load (OpenCV decodes) when the header or the
-// format leaves the image small.
+// before decoding) on every input, then the whole load (util/image_codec: libpng, libjpeg) when
+// the header or the format leaves the image small.
 #include "fuzz_input.h"
 #include "semloc/io/image.h"
 

@@ -31,7 +31,7 @@ function(semloc_layer folder)
   list(TRANSFORM arg_DEPS PREPEND semloc_)
   list(TRANSFORM arg_PRIVATE_DEPS PREPEND semloc_)
   target_link_libraries(${target}
-    PUBLIC ${arg_DEPS} ${OpenCV_LIBS} Eigen3::Eigen nlohmann_json::nlohmann_json
+    PUBLIC ${arg_DEPS} ${SEMLOC_OPENCV_LIBS} Eigen3::Eigen nlohmann_json::nlohmann_json
     PRIVATE ${arg_PRIVATE_DEPS} $<BUILD_INTERFACE:semloc_warnings>)
   target_link_libraries(semloc INTERFACE ${target})
   # Installed as semloc::<folder> (lib/cmake/semloc), headers under include/semloc/<folder>/.
@@ -92,6 +92,8 @@ foreach(folder features map localization pipeline)
   target_link_libraries(semloc_${folder} PRIVATE TBB::tbb)
 endforeach()
 target_link_libraries(semloc_camera PRIVATE yaml-cpp)
+# PNG and JPEG (util/image_codec) through libpng and libjpeg, not OpenCV's imgcodecs.
+target_link_libraries(semloc_util PRIVATE PNG::PNG JPEG::JPEG)
 target_link_libraries(semloc_estimators PRIVATE Ceres::ceres)
 
 # ROS1 bags (semloc dataset from-bag): Debian's librosbag-storage-dev, libsensor-msgs-dev and

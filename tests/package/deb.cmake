@@ -16,13 +16,18 @@ execute_process(COMMAND dpkg-deb --info ${debs} RESULT_VARIABLE rc OUTPUT_VARIAB
 execute_process(COMMAND dpkg-deb --contents ${debs} OUTPUT_VARIABLE contents)
 message(STATUS "${debs}:\n${info}")
 string(REGEX MATCH "\n Depends: [^\n]*" depends "${info}")
-foreach(p libopencv-core libopencv-imgproc libopencv-imgcodecs libopencv-features2d
+foreach(p libopencv-core libopencv-imgproc libpng16-16 libjpeg62-turbo libopencv-features2d
           libopencv-calib3d libopencv-flann libtbb libprotobuf libyaml-cpp libgoogle-glog
           libstdc\\+\\+6)
   if(NOT depends MATCHES "[ ,]${p}")
     message(FATAL_ERROR "Depends lacks ${p}: ${depends}")
   endif()
 endforeach()
+# semloc decodes images with libpng and libjpeg (util/image_codec), not OpenCV's imgcodecs, whose
+# Debian build would pull GDAL and about 80 more libraries into every semloc process.
+if(depends MATCHES "libopencv-imgcodecs")
+  message(FATAL_ERROR "Depends names libopencv-imgcodecs, which semloc must not link: ${depends}")
+endif()
 foreach(f ./usr/bin/semloc ./usr/share/semloc/data/iss-real/m0000182.jpg
           ./usr/share/semloc/models/xfeat_640x480.onnx ./usr/lib/cmake/semloc/semlocConfig.cmake)
   string(FIND "${contents}" " ${f}" at)

@@ -6,7 +6,6 @@
 #include <limits>
 #include <map>
 #include <memory>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <set>
 #include <sstream>
@@ -16,6 +15,7 @@
 #include "semloc/synth/renderer.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
+#include "semloc/util/image_codec.h"
 
 namespace semloc {
 
@@ -54,9 +54,9 @@ cv::Mat decodeImage(const BagImage& im, const std::string& where) {
     if (f.find("jpeg") == std::string::npos && f.find("jpg") == std::string::npos &&
         f.find("png") == std::string::npos)
       throw InputError(where + ": unknown compressed format '" + im.encoding + "' (jpeg or png)");
-    const cv::Mat buf(1, static_cast<int>(im.data.size()), CV_8U,
-                      const_cast<uint8_t*>(im.data.data()));
-    cv::Mat g = im.data.empty() ? cv::Mat() : cv::imdecode(buf, cv::IMREAD_GRAYSCALE);
+    const cv::Mat g =
+        decodeImage(std::string_view(reinterpret_cast<const char*>(im.data.data()), im.data.size()),
+                    DecodeColor::kGray);
     if (g.empty()) throw InputError(where + ": compressed image does not decode");
     return g;
   }

@@ -6,11 +6,12 @@
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <thread>
 
+#include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
+#include "semloc/util/image_codec.h"
 #include "semloc/util/stopwatch.h"
 
 namespace semloc {
@@ -72,14 +73,9 @@ std::vector<DetectImage> listDetectImages(const fs::path& input) {
 }
 
 cv::Mat readDetectImage(const fs::path& path) {
-  cv::Mat m;
-  try {
-    m = cv::imread(path.string(), cv::IMREAD_ANYCOLOR);
-  } catch (const cv::Exception&) {
-    m.release();
-  }
-  if (m.empty()) throw InputError(path.string() + ": not a readable image");
-  if (m.depth() != CV_8U) m.convertTo(m, CV_8U, m.depth() == CV_16U ? 1.0 / 256 : 1.0);
+  const cv::Mat m = decodeImage(readFile(path), DecodeColor::kAny);
+  if (m.empty())
+    throw InputError(path.string() + ": not a readable image (corrupt, or neither PNG nor JPEG)");
   return m;
 }
 

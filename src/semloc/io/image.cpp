@@ -1,11 +1,10 @@
 #include "semloc/io/image.h"
 
-#include <opencv2/imgcodecs.hpp>
 #include <string>
-#include <vector>
 
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
+#include "semloc/util/image_codec.h"
 
 namespace semloc {
 
@@ -73,15 +72,9 @@ cv::Mat loadGray(const std::filesystem::path& path) {
   const std::string bytes = readFile(path);
   if (const auto size = encodedImageSize(bytes); size && !withinLimit(*size))
     throw InputError(tooLarge(path, *size));
-  cv::Mat img;
-  try {
-    const std::vector<uchar> buf(bytes.begin(), bytes.end());
-    img = cv::imdecode(buf, cv::IMREAD_GRAYSCALE);
-  } catch (const cv::Exception&) {
-    img.release();
-  }
+  const cv::Mat img = decodeImage(bytes, DecodeColor::kGray);
   if (img.empty())
-    throw InputError(path.string() + ": not a readable image (corrupt or unknown format)");
+    throw InputError(path.string() + ": not a readable image (corrupt, or neither PNG nor JPEG)");
   if (!withinLimit(img.size())) throw InputError(tooLarge(path, img.size()));
   return img;
 }

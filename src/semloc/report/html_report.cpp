@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "semloc/report/svg_plot.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
+#include "semloc/util/image_codec.h"
 #include "semloc/version.h"
 
 namespace semloc {
@@ -182,8 +182,7 @@ void HtmlReport::addSvg(const std::string& svg, const std::string& caption) {
 void HtmlReport::addImage(const cv::Mat& image, const std::string& caption,
                           const std::string& alt) {
   require(!image.empty(), "HtmlReport::addImage: the image is empty");
-  std::vector<uint8_t> png;
-  require(cv::imencode(".png", image, png), "HtmlReport::addImage: PNG encoding failed");
+  const std::string png = encodePng(image);
   const std::string img = "<img src=\"data:image/png;base64," + base64Encode(png) + "\" alt=\"" +
                           htmlEscape(alt.empty() ? caption : alt) + "\" width=\"" +
                           std::to_string(image.cols) + "\" height=\"" + std::to_string(image.rows) +

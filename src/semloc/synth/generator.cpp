@@ -9,7 +9,6 @@
 #include <mutex>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <thread>
@@ -20,6 +19,7 @@
 #include "semloc/semantic/labels.h"
 #include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
+#include "semloc/util/image_codec.h"
 #include "semloc/util/stopwatch.h"
 #include "semloc/version.h"
 
@@ -39,10 +39,7 @@ std::string num(double v, int prec = 6) {
 }
 
 void writePng(const fs::path& path, const cv::Mat& img) {
-  std::vector<uint8_t> buf;
-  if (!cv::imencode(".png", img, buf, {cv::IMWRITE_PNG_COMPRESSION, 1}))
-    throw InputError(path.string() + ": could not encode PNG");
-  writeFileAtomic(path, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
+  writeFileAtomic(path, encodePng(img, 1));
 }
 
 std::vector<Detection> labelled(const std::vector<GtBox>& gt) {

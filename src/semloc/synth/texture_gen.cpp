@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "semloc/util/atomic_file.h"
 #include "semloc/util/error.h"
+#include "semloc/util/image_codec.h"
 
 namespace semloc {
 
@@ -59,7 +60,7 @@ TextureFactory::TextureFactory(const fs::path& dir) {
   }
   std::sort(files.begin(), files.end());
   for (const auto& f : files) {
-    cv::Mat m = cv::imread(f.string(), cv::IMREAD_GRAYSCALE);
+    cv::Mat m = decodeImage(readFile(f), DecodeColor::kGray);
     if (m.empty() || m.cols < 200 || m.rows < 200) continue;
     real_.push_back(m);
     real_names_.push_back(f.filename().string());

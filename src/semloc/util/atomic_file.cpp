@@ -1,12 +1,12 @@
 #include "semloc/util/atomic_file.h"
 
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <system_error>
 #include <vector>
 
 #include "semloc/util/error.h"
+#include "semloc/util/image_codec.h"
 
 namespace semloc {
 
@@ -49,18 +49,15 @@ void writeFileAtomic(const fs::path& path, std::string_view content) {
 }
 
 void writeImageAtomic(const fs::path& path, const cv::Mat& image) {
-  std::vector<uchar> buffer;
-  std::string ext = path.extension().string();
+  const std::string ext = path.extension().string();
   if (ext.empty()) throw InputError(path.string() + ": image file name needs an extension");
-  bool ok = false;
+  std::string bytes;
   try {
-    ok = cv::imencode(ext, image, buffer);
-  } catch (const cv::Exception& e) {
+    bytes = encodeImage(ext, image);
+  } catch (const std::exception& e) {
     throw InputError(path.string() + ": cannot encode image: " + e.what());
   }
-  if (!ok) throw InputError(path.string() + ": cannot encode image");
-  writeFileAtomic(path,
-                  std::string_view(reinterpret_cast<const char*>(buffer.data()), buffer.size()));
+  writeFileAtomic(path, bytes);
 }
 
 void checkInputFile(const fs::path& path) {
