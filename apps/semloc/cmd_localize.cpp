@@ -29,7 +29,7 @@ void runLocalize(LocalizeArgs& a) {
   // Only the keypoints with landmarks: localization reads no others (same results, less memory).
   MapLoadOptions load;
   load.landmark_keypoints_only = true;
-  const SparseMap map = loadMap(a.map, load);
+  SparseMap map = loadMap(a.map, load);
   requireReproducibleFeatures(map, a.map);
   if (const int he = astrobeeHistogramEqualization(map); he > 0)
     std::cerr << "semloc localize: warning: " << a.map << " comes from an Astrobee map built "
@@ -61,7 +61,9 @@ void runLocalize(LocalizeArgs& a) {
   if (!dets && o.mode != LocalizationMode::kBaseline)
     std::cerr << "semloc localize: warning: no detections; mode " << localizationModeName(o.mode)
               << " sees no boxes\n";
-  const Localizer localizer(map, o);
+  // The indexes keep their own copies of the descriptors; the map's are released as they are
+  // built (same results, less memory).
+  const Localizer localizer(map, o, ReleaseMapDescriptors{});
   SequenceLocalization s = localizeSequence(localizer, seq, dets ? &*dets : nullptr, a.threads,
                                             terminalProgress("localize"));
   if (detected) {  // detection is a timed stage of each frame (frames.csv ms_detection)

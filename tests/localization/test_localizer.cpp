@@ -152,7 +152,8 @@ TEST(Localization, SameResultsForOneAndFourThreadsAndTheSameSeed) {
 }
 
 // `semloc localize` loads only the keypoints with landmarks (MapLoadOptions): every mode gives
-// the same trajectory, inliers and match sets as with the whole map.
+// the same trajectory, inliers and match sets as with the whole map, also when the map's
+// descriptors are released as the localizer indexes them (ReleaseMapDescriptors).
 TEST(Localization, LandmarkKeypointsOnlyMapGivesTheSameResults) {
   MapLoadOptions lo;
   lo.landmark_keypoints_only = true;
@@ -166,7 +167,8 @@ TEST(Localization, LandmarkKeypointsOnlyMapGivesTheSameResults) {
   const auto& f = fixture();
   for (LocalizationMode mode :
        {LocalizationMode::kBaseline, LocalizationMode::kSemantic,
-        LocalizationMode::kSemanticFallback, LocalizationMode::kSemanticWeighted}) {
+        LocalizationMode::kSemanticFallback, LocalizationMode::kSemanticWeighted,
+        LocalizationMode::kExcludeMovable}) {
     SCOPED_TRACE(localizationModeName(mode));
     LocalizerOptions o;
     o.mode = mode;
@@ -180,6 +182,16 @@ TEST(Localization, LandmarkKeypointsOnlyMapGivesTheSameResults) {
       EXPECT_EQ(compact.frames[i].result.match_set, whole.frames[i].result.match_set) << i;
     }
     EXPECT_GT(summarize(whole).localized, 0);
+    // What cmd_localize does: the map's descriptors released as the indexes are built.
+    SparseMap lean_map = small;
+    const Localizer lean(lean_map, o, ReleaseMapDescriptors{});
+    for (const MapFrame& mf : lean_map.frames) EXPECT_TRUE(mf.descriptors.empty());
+    const SequenceLocalization released =
+        localizeSequence(lean, f.query, f.detections ? &*f.detections : nullptr, 2);
+    EXPECT_EQ(trajectoryText(released), trajectoryText(whole));
+    ASSERT_EQ(released.frames.size(), whole.frames.size());
+    for (size_t i = 0; i < whole.frames.size(); ++i)
+      EXPECT_EQ(released.frames[i].result.inliers, whole.frames[i].result.inliers) << i;
   }
 }
 

@@ -45,26 +45,39 @@ std::vector<cv::DMatch> LandmarkIndex::match(const cv::Mat& query,
 std::vector<LandmarkIndex> buildLandmarkIndexes(const SparseMap& map,
                                                 const std::optional<LabelSet>& class_filter,
                                                 const MatcherOptions& options,
-                                                const LabelSet& exclude_classes) {
+                                                const LabelSet& exclude_classes,
+                                                const FrameIndexed& indexed) {
   std::vector<LandmarkIndex> out;
   out.reserve(map.frames.size());
-  for (int f = 0; f < static_cast<int>(map.frames.size()); ++f)
+  for (int f = 0; f < static_cast<int>(map.frames.size()); ++f) {
     out.emplace_back(map, f, class_filter, options, exclude_classes);
+    if (indexed) indexed(f);
+  }
+  return out;
+}
+
+ClassLandmarkIndexes classLandmarkIndexes(const SparseMap& map, int frame, const LabelSet& classes,
+                                          const MatcherOptions& options) {
+  ClassLandmarkIndexes out;
+  LabelSet present;
+  for (const int l : map.frames[frame].landmark)
+    if (l >= 0 && map.landmarks[l].class_id >= 0) present.set(map.landmarks[l].class_id);
+  for (const int c : (present & classes).ids()) {
+    out.class_ids.push_back(c);
+    out.indexes.emplace_back(map, frame, LabelSet::of(c), options);
+  }
   return out;
 }
 
 std::vector<ClassLandmarkIndexes> buildClassLandmarkIndexes(const SparseMap& map,
                                                             const LabelSet& classes,
-                                                            const MatcherOptions& options) {
-  std::vector<ClassLandmarkIndexes> out(map.frames.size());
+                                                            const MatcherOptions& options,
+                                                            const FrameIndexed& indexed) {
+  std::vector<ClassLandmarkIndexes> out;
+  out.reserve(map.frames.size());
   for (int f = 0; f < static_cast<int>(map.frames.size()); ++f) {
-    LabelSet present;
-    for (const int l : map.frames[f].landmark)
-      if (l >= 0 && map.landmarks[l].class_id >= 0) present.set(map.landmarks[l].class_id);
-    for (const int c : (present & classes).ids()) {
-      out[f].class_ids.push_back(c);
-      out[f].indexes.emplace_back(map, f, LabelSet::of(c), options);
-    }
+    out.push_back(classLandmarkIndexes(map, f, classes, options));
+    if (indexed) indexed(f);
   }
   return out;
 }

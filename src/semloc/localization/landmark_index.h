@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
@@ -39,15 +40,24 @@ struct ClassLandmarkIndexes {
   std::vector<LandmarkIndex> indexes;  // indexes[i] holds the landmarks of class_ids[i]
 };
 
-// Per map frame, one index per class of `classes` (a class bit mask) present in the frame.
+// Called with each map frame's number once its indexes are built (frame order).
+using FrameIndexed = std::function<void(int frame)>;
+
+// The indexes of one map frame, one per class of `classes` (a class bit mask) present in it.
+ClassLandmarkIndexes classLandmarkIndexes(const SparseMap& map, int frame, const LabelSet& classes,
+                                          const MatcherOptions& options);
+
+// Per map frame, classLandmarkIndexes.
 std::vector<ClassLandmarkIndexes> buildClassLandmarkIndexes(const SparseMap& map,
                                                             const LabelSet& classes,
-                                                            const MatcherOptions& options);
+                                                            const MatcherOptions& options,
+                                                            const FrameIndexed& indexed = {});
 
 // One LandmarkIndex per map frame (class_filter and exclude_classes as LandmarkIndex's).
 std::vector<LandmarkIndex> buildLandmarkIndexes(const SparseMap& map,
                                                 const std::optional<LabelSet>& class_filter,
                                                 const MatcherOptions& options,
-                                                const LabelSet& exclude_classes = {});
+                                                const LabelSet& exclude_classes = {},
+                                                const FrameIndexed& indexed = {});
 
 }  // namespace semloc

@@ -46,6 +46,12 @@ struct Localizer::Impl {
 };
 
 Localizer::Localizer(const SparseMap& map, const LocalizerOptions& options)
+    : Localizer(map, options, nullptr) {}
+
+Localizer::Localizer(SparseMap& map, const LocalizerOptions& options, ReleaseMapDescriptors)
+    : Localizer(map, options, &map) {}
+
+Localizer::Localizer(const SparseMap& map, const LocalizerOptions& options, SparseMap* release)
     : map_(map), options_(options), impl_(std::make_unique<Impl>()) {
   options_.Check();
   requireReproducibleFeatures(map_, "localizer: map");
@@ -57,17 +63,28 @@ Localizer::Localizer(const SparseMap& map, const LocalizerOptions& options)
   ExtractorOptions extractor = map_.extractor;
   if (!options_.model.empty()) extractor.model = options_.model;
   impl_->extractor = createExtractor(extractor);
-  if (impl_->strategy.needsAllLandmarks()) {
-    const bool drop_movable = impl_->strategy.non_movable_landmarks && !options_.movable_landmarks;
-    impl_->all_landmarks = buildLandmarkIndexes(map_, std::nullopt, options_.matcher,
-                                                drop_movable ? impl_->classes.movable : 0);
+  buildIndexes(release);
+}
+
+void Localizer::buildIndexes(SparseMap* release) {
+  Impl& m = *impl_;
+  m.per_class = m.strategy.static_landmarks && options_.per_class_ratio;
+  const bool statics = m.per_class || m.strategy.needsStaticLandmarks();
+  // The last pass over the frames releases each frame's descriptors after its index.
+  FrameIndexed released;
+  if (release) released = [release](int f) { release->frames[f].descriptors.release(); };
+  if (m.strategy.needsAllLandmarks()) {
+    const bool drop_movable = m.strategy.non_movable_landmarks && !options_.movable_landmarks;
+    m.all_landmarks = buildLandmarkIndexes(map_, std::nullopt, options_.matcher,
+                                           drop_movable ? m.classes.movable : 0,
+                                           statics ? FrameIndexed{} : released);
   }
-  impl_->per_class = impl_->strategy.static_landmarks && options_.per_class_ratio;
-  if (impl_->per_class)
-    impl_->static_per_class =
-        buildClassLandmarkIndexes(map_, impl_->classes.statik, options_.matcher);
-  else if (impl_->strategy.needsStaticLandmarks())
-    impl_->static_landmarks = buildLandmarkIndexes(map_, impl_->classes.statik, options_.matcher);
+  if (m.per_class)
+    m.static_per_class =
+        buildClassLandmarkIndexes(map_, m.classes.statik, options_.matcher, released);
+  else if (m.strategy.needsStaticLandmarks())
+    m.static_landmarks =
+        buildLandmarkIndexes(map_, m.classes.statik, options_.matcher, {}, released);
 }
 
 Localizer::~Localizer() = default;

@@ -15,6 +15,10 @@ namespace semloc {
 
 struct QueryFeatures;
 
+// Localizer's second constructor: the map frames' descriptors are released as the indexes are
+// built (cmd_localize; half the descriptor memory).
+struct ReleaseMapDescriptors {};
+
 // The relocalizer: one loaded map, read-only; localize() is const and safe to call from many
 // threads at once (every random choice is seeded by the `seed` argument). Its stages, in order
 // (docs/ARCHITECTURE.md): extractQueryFeatures, retrieveCandidates, matchCandidates (matchToMap
@@ -27,6 +31,11 @@ class Localizer {
   // every map frame once. Throws OptionError on bad options or extractor settings that differ
   // from the map's (unless force_extractor).
   Localizer(const SparseMap& map, const LocalizerOptions& options);
+  // The same, and each map frame's descriptors are released once the last of its indexes is
+  // built: the indexes hold their own copies and localize() reads no other, so the map's copy and
+  // the indexes' are never all in memory at once. Same results. Afterwards the map has no
+  // descriptors: do not give it to another Localizer or rebuild its retrieval database.
+  Localizer(SparseMap& map, const LocalizerOptions& options, ReleaseMapDescriptors);
   ~Localizer();
   Localizer(const Localizer&) = delete;
   Localizer& operator=(const Localizer&) = delete;
@@ -54,6 +63,10 @@ class Localizer {
   // max_movable_share), or r is and it is not. The stage times add up.
   void secondAttempt(const QueryFeatures& query, uint64_t seed, double first_movable,
                      LocalizationResult& r) const;
+
+  Localizer(const SparseMap& map, const LocalizerOptions& options, SparseMap* release);
+  // The matching indexes the mode needs, over every map frame (release: as the constructor's).
+  void buildIndexes(SparseMap* release);
 
   const SparseMap& map_;
   LocalizerOptions options_;
