@@ -1,5 +1,8 @@
 // Relocalizer timing: per-stage median and p90 milliseconds per query on one thread.
-//   bench_localize SEQUENCE_DIR MAP [MAP ...] [--mode MODE] [--repeat N]
+//   bench_localize SEQUENCE_DIR MAP [MAP ...] [--mode MODE] [--repeat N] [--brute-force]
+//                  [--checks N]
+// --brute-force / --checks: MatcherOptions::brute_force / flann_checks, to measure what the
+// matcher's search costs (they change results; the defaults are the library's).
 // Each map is loaded once; every frame of the sequence is localized N times (default 1) on one
 // thread (OpenCV's own threads off), and the table gives, per map, its size and the per-stage
 // median / p90 over queries: wall-clock milliseconds, and the same as thread CPU time (the
@@ -53,19 +56,26 @@ int main(int argc, char** argv) {
   std::vector<std::string> positional;
   std::string mode = "semantic";
   int repeat = 1;
+  bool brute_force = false;
+  int checks = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--mode" && i + 1 < argc) {
       mode = argv[++i];
     } else if (a == "--repeat" && i + 1 < argc) {
       repeat = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--brute-force") {
+      brute_force = true;
+    } else if (a == "--checks" && i + 1 < argc) {
+      checks = std::max(1, std::atoi(argv[++i]));
     } else {
       positional.push_back(a);
     }
   }
   if (positional.size() < 2) {
     std::fprintf(stderr,
-                 "usage: bench_localize SEQUENCE_DIR MAP [MAP ...] [--mode M] [--repeat N]\n");
+                 "usage: bench_localize SEQUENCE_DIR MAP [MAP ...] [--mode M] [--repeat N] "
+                 "[--brute-force] [--checks N]\n");
     return 2;
   }
   try {
@@ -80,6 +90,8 @@ int main(int argc, char** argv) {
       const semloc::SparseMap map = semloc::loadMap(positional[m]);
       semloc::LocalizerOptions o;
       o.mode = semloc::localizationModeFromName(mode);
+      o.matcher.brute_force = brute_force;
+      if (checks > 0) o.matcher.flann_checks = checks;
       const semloc::Localizer loc(map, o);
       std::vector<double> st[6], cpu[6];
       int ok = 0, n = 0;

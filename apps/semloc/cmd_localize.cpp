@@ -143,6 +143,11 @@ void registerLocalize(CLI::App& app) {
                 "exclude-movable and the fallback's additions: match every landmark, or only "
                 "landmarks of no movable class (the default)")
       ->capture_default_str();
+  cmd->add_flag("--brute-force,!--flann", o.matcher.brute_force,
+                "Float descriptors: exact nearest neighbours instead of FLANN's kd-trees (about "
+                "4x faster matching on semloc's maps of a few hundred landmarks per frame; "
+                "results differ slightly; docs/RESULTS.md)")
+      ->capture_default_str();
   cmd->add_flag("--essential-check", o.essential_check,
                 "Per candidate: keep only matches consistent with an essential matrix");
   cmd->add_option("--inlier-px", o.ransac.inlier_px, "RANSAC inlier bound (pixels)")

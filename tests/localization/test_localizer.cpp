@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -300,6 +301,22 @@ TEST(Localization, CliWritesTrajectoryAndFrames) {
              (f.dir / "td_yaw").string() + " --out " + out.string());
   EXPECT_EQ(missing.code, 2) << missing.output;
   EXPECT_NE(missing.output.find("none.map"), std::string::npos) << missing.output;
+}
+
+// --brute-force: exact matching from the CLI, recorded in the run's settings; the fixture's
+// unchanged scene still localizes (issue 13's time per query: about 4x faster matching).
+TEST(Localization, CliBruteForceMatchingLocalizes) {
+  const auto& f = fixture();
+  test::TempDir tmp;
+  const auto out = tmp / "out";
+  const CliResult r = runCli("localize --map " + f.map_path.string() + " --sequence " +
+                             (f.dir / "td_yaw").string() + " --brute-force --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_GE(readTrajectory(out / "trajectory.txt").size(),
+            static_cast<size_t>(kQueryFrames * 9 / 10));
+  std::ifstream in(out / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary.at("settings").at("brute_force"), true) << summary.dump();
 }
 
 // One Localizer shared by eight threads (std::thread, not the sequence localizer's pool) over

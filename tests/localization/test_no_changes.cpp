@@ -52,14 +52,14 @@ TEST(LocalizationNoChanges, BaselineAndSemanticFallbackMeetTheAccuracyCheck) {
     const LocalizationSummary s = summarize(localizeSequence(loc, q, &gt, 0));
     SCOPED_TRACE("semantic (ground-truth boxes) on " + q.name + ": " + s.toText());
     ASSERT_EQ(s.with_groundtruth, kQueryFrames);
-    // When written (generator version 1, after issue 13's items 1-6): td_yaw 5 of 10 within the
-    // bounds, 0 confidently wrong. iva_kibo_trans 0 of 10: all 6 frames it localizes are ~180 deg
-    // off, the opposite wall's look-alike vents and lights (every light panel is pixel-identical
-    // in version 1, issue 12), so there is nothing to assert there yet.
-    if (q.name == "td_yaw") {
-      EXPECT_GE(s.success_rate, 0.3);
-      EXPECT_LE(s.confidently_wrong, 1);
-    }
+    // Generator version 1 (items 1-6 of issue 13): td_yaw 5 of 10, iva_kibo_trans 0 of 10 (all
+    // its localized frames ~180 deg off, onto the opposite wall's pixel-identical lights).
+    // Version 2 (`semloc localize --mode semantic --detections detections_gt.json` on this
+    // fixture's dataset and map, docs/RESULTS.md): td_yaw 7 of 10 and iva_kibo_trans 5 of 10,
+    // every localized frame within the bounds; the others have too few inliers. Asserted with a
+    // margin of two frames.
+    EXPECT_GE(s.success_rate, q.name == "td_yaw" ? 0.5 : 0.3);
+    EXPECT_LE(s.confidently_wrong, 1);
   }
 }
 

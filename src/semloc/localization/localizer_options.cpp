@@ -28,6 +28,7 @@ nlohmann::json LocalizerOptions::toJson() const {
           {"mutual", matcher.mutual},
           {"flann_trees", matcher.flann_trees},
           {"flann_checks", matcher.flann_checks},
+          {"brute_force", matcher.brute_force},
           {"per_class_ratio", per_class_ratio},
           {"movable_landmarks", movable_landmarks},
           {"early_break_landmarks", early_break_landmarks},
