@@ -73,6 +73,33 @@ TEST(Limits, AnImageBeyondTheLimitIsRefusedBeforeDecoding) {
             std::string::npos);
 }
 
+// Found by fuzzing (fuzz/corpus/image_header/jpeg-stray-bytes-before-sof): a JPEG whose markers
+// semloc's header walker gives up on (stray bytes after a table), which libjpeg still reads,
+// skipping them; its start of frame says 140 x 64015. With the height raised to 1420 it is 91 Mpx:
+// the decoder's own reading of the header refuses it before decoding, with the same message.
+TEST(Limits, AJpegWithStrayBytesBeforeItsFrameIsStillRefusedBeforeDecoding) {
+  std::string jpeg(
+      "\xff\xd8\xff\xe0\x00\x10\x0a\x46\x49\x46\x00\x01\x01\x00\x00\x01"
+      "\x00\x01\x00\x00\xff\xdb\x00\x43\x00\x0a\x01\x01\x01\x01\xff\xff"
+      "\xff\xff\xff\xff\xff\x38\x02\x02\x04\x01\x01\x00\x00\x01\x00\x01"
+      "\x00\x00\xff\xdb\x00\x43\x00\x02\x01\x01\x01\x01\xff\x03\x02\x02"
+      "\x02\x02\x05\x04\x04\x03\x04\x06\x05\x06\x06\x05\x06\x06\x06\x07"
+      "\x09\x08\x06\x07\x09\x04\x06\x06\x08\x0b\x08\x09\x0a\x0a\x0a\x0a"
+      "\x0a\x06\x08\x0b\x0c\xf3\x0a\x0c\x09\x0a\x0a\x0a\x5d\xff\xc0\x00"
+      "\x0b\x08\x00\x8c\xfa\x0f\x01\x01\x11\x00\x05\x05\x02\x36\xfa\xff"
+      "\xda\x00\x08\x01\x01\x00\x00\x06\xe8\xd1\x53\xff\xd4",
+      141);
+  ASSERT_EQ(jpeg.substr(0x6d, 2), "\xff\xc0");
+  EXPECT_FALSE(encodedImageSize(jpeg).has_value());  // the walker gives up
+  jpeg[0x72] = 0x05;                                 // height 0x008c -> 0x058c (1420 rows)
+  test::TempDir tmp;
+  const fs::path path = tmp / "stray.jpg";
+  writeFileAtomic(path, jpeg);
+  const std::string what = inputErrorMessage([&] { loadGray(path); });
+  EXPECT_NE(what.find("stray.jpg: 64015x1420 image, more than the largest"), std::string::npos)
+      << what;
+}
+
 TEST(Limits, ASequenceWithoutFramesIsRefused) {
   test::TempDir tmp;
   writeFileAtomic(tmp / "seq" / "gray.txt", "# timestamp filename\n");

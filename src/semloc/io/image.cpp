@@ -72,7 +72,11 @@ cv::Mat loadGray(const std::filesystem::path& path) {
   const std::string bytes = readFile(path);
   if (const auto size = encodedImageSize(bytes); size && !withinLimit(*size))
     throw InputError(tooLarge(path, *size));
-  const cv::Mat img = decodeImage(bytes, DecodeColor::kGray);
+  // The decoder checks the limit again on its own reading of the header: a JPEG whose markers
+  // this file's walker gives up on may still decode (libjpeg skips stray bytes).
+  cv::Size refused;
+  const cv::Mat img = decodeImage(bytes, DecodeColor::kGray, kMaxImagePixels, &refused);
+  if (refused.width > 0) throw InputError(tooLarge(path, refused));
   if (img.empty())
     throw InputError(path.string() + ": not a readable image (corrupt, or neither PNG nor JPEG)");
   if (!withinLimit(img.size())) throw InputError(tooLarge(path, img.size()));

@@ -22,9 +22,6 @@ namespace semloc {
 
 namespace {
 
-// Beyond this the decoders refuse, as OpenCV's do (CV_IO_MAX_IMAGE_PIXELS).
-constexpr uint64_t kMaxDecodePixels = uint64_t{1} << 30;
-
 bool startsWith(std::string_view bytes, std::string_view magic) {
   return bytes.substr(0, magic.size()) == magic;
 }
@@ -53,14 +50,28 @@ struct PngReadGuard {
   ~PngReadGuard() { png_destroy_read_struct(&png, info ? &info : nullptr, nullptr); }
 };
 
+// The decoders' limit: an image of more than `max` pixels is refused after its header is read,
+// before anything is allocated for it; its size goes to *refused.
+struct PixelLimit {
+  int64_t max = kMaxDecodePixels;
+  cv::Size* refused = nullptr;
+
+  bool allows(uint64_t width, uint64_t height) const {
+    if (width * height <= static_cast<uint64_t>(max)) return true;
+    if (refused) *refused = cv::Size(static_cast<int>(width), static_cast<int>(height));
+    return false;
+  }
+};
+
 // Reads the header and sets the transforms to 8-bit gray or 8-bit gray/BGR; false on an error.
-bool pngBegin(png_structp png, png_infop info, bool gray, cv::Size* size, int* channels) {
+bool pngBegin(png_structp png, png_infop info, bool gray, const PixelLimit& limit, cv::Size* size,
+              int* channels) {
   if (setjmp(png_jmpbuf(png))) return false;
   png_read_info(png, info);
   png_uint_32 width = 0, height = 0;
   int depth = 0, type = 0;
   png_get_IHDR(png, info, &width, &height, &depth, &type, nullptr, nullptr, nullptr);
-  if (uint64_t{width} * height > kMaxDecodePixels) return false;
+  if (!limit.allows(width, height)) return false;
   if (depth == 16) png_set_strip_16(png);
   png_set_strip_alpha(png);
   if (type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
@@ -93,7 +104,7 @@ std::vector<png_bytep> rowPointers(const cv::Mat& image) {
   return rows;
 }
 
-cv::Mat decodePng(std::string_view bytes, bool gray) {
+cv::Mat decodePng(std::string_view bytes, bool gray, const PixelLimit& limit) {
   PngReadGuard g;
   g.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, pngError, pngWarning);
   if (!g.png) return {};
@@ -103,7 +114,7 @@ cv::Mat decodePng(std::string_view bytes, bool gray) {
   png_set_read_fn(g.png, &src, pngRead);
   cv::Size size;
   int channels = 0;
-  if (!pngBegin(g.png, g.info, gray, &size, &channels)) return {};
+  if (!pngBegin(g.png, g.info, gray, limit, &size, &channels)) return {};
   cv::Mat image(size, CV_8UC(channels));
   std::vector<png_bytep> rows = rowPointers(image);
   if (!pngRows(g.png, rows.data())) return {};
@@ -168,13 +179,13 @@ struct JpegReadGuard {
 };
 
 bool jpegBegin(jpeg_decompress_struct* d, JpegError* err, std::string_view bytes, bool gray,
-               cv::Size* size, int* channels) {
+               const PixelLimit& limit, cv::Size* size, int* channels) {
   if (setjmp(err->jump)) return false;
   jpeg_mem_src(d, reinterpret_cast<const unsigned char*>(bytes.data()),
                static_cast<unsigned long>(bytes.size()));
   jpeg_read_header(d, TRUE);
   if (d->num_components != 1 && d->num_components != 3) return false;
-  if (uint64_t{d->image_width} * d->image_height > kMaxDecodePixels) return false;
+  if (!limit.allows(d->image_width, d->image_height)) return false;
   const bool one = gray || d->num_components == 1;
   d->out_color_space = one ? JCS_GRAYSCALE : JCS_EXT_BGR;
   jpeg_start_decompress(d);
@@ -193,7 +204,7 @@ bool jpegRows(jpeg_decompress_struct* d, JpegError* err, unsigned char* data, si
   return true;
 }
 
-cv::Mat decodeJpeg(std::string_view bytes, bool gray) {
+cv::Mat decodeJpeg(std::string_view bytes, bool gray, const PixelLimit& limit) {
   JpegReadGuard g;
   JpegError err;
   installJpegErrors(&err);
@@ -203,7 +214,7 @@ cv::Mat decodeJpeg(std::string_view bytes, bool gray) {
   g.created = true;
   cv::Size size;
   int channels = 0;
-  if (!jpegBegin(&g.d, &err, bytes, gray, &size, &channels)) return {};
+  if (!jpegBegin(&g.d, &err, bytes, gray, limit, &size, &channels)) return {};
   cv::Mat image(size, CV_8UC(channels));
   if (!jpegRows(&g.d, &err, image.data, image.step)) return {};
   return image;
@@ -241,10 +252,14 @@ bool jpegEncodeRows(JpegWriteGuard* g, JpegError* err, const unsigned char* data
 
 }  // namespace
 
-cv::Mat decodeImage(std::string_view bytes, DecodeColor color) {
+cv::Mat decodeImage(std::string_view bytes, DecodeColor color, int64_t max_pixels,
+                    cv::Size* refused) {
   const bool gray = color == DecodeColor::kGray;
-  if (startsWith(bytes, std::string_view("\x89PNG\r\n\x1a\n", 8))) return decodePng(bytes, gray);
-  if (startsWith(bytes, "\xFF\xD8")) return decodeJpeg(bytes, gray);
+  const PixelLimit limit{std::min(max_pixels, kMaxDecodePixels), refused};
+  if (refused) *refused = cv::Size();
+  if (startsWith(bytes, std::string_view("\x89PNG\r\n\x1a\n", 8)))
+    return decodePng(bytes, gray, limit);
+  if (startsWith(bytes, "\xFF\xD8")) return decodeJpeg(bytes, gray, limit);
   return {};
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <string>
 #include <string_view>
@@ -17,10 +18,16 @@ enum class DecodeColor {
   kAny,   // 8-bit, one channel for gray images, else three in BGR order (cv::IMREAD_ANYCOLOR)
 };
 
+// Beyond this many pixels decodeImage refuses by default, as OpenCV's decoders do.
+inline constexpr int64_t kMaxDecodePixels = int64_t{1} << 30;
+
 // Decodes a PNG (any bit depth, palette, alpha dropped) or a baseline/progressive JPEG (gray or
 // YCbCr). Returns an empty Mat when the bytes are neither, or are corrupt. 16-bit samples are
 // reduced to their high byte; EXIF orientation is not applied (images are used as stored).
-cv::Mat decodeImage(std::string_view bytes, DecodeColor color);
+// An image of more than max_pixels by the decoder's own reading of its header is not decoded
+// (nothing is allocated for it): the result is empty and *refused, when given, its size.
+cv::Mat decodeImage(std::string_view bytes, DecodeColor color,
+                    int64_t max_pixels = kMaxDecodePixels, cv::Size* refused = nullptr);
 
 // PNG of an 8- or 16-bit image with 1, 3 (BGR) or 4 (BGRA) channels; zlib `compression` 0-9.
 // Throws std::invalid_argument for another type or an empty image.
