@@ -79,8 +79,9 @@ RelposeExperiment run(int threads) {
 TEST(RelposeExperiment, BaselineEstimatesAccuratelyWithAnyThreadCount) {
   const RelposeExperiment ex = run(1);
   EXPECT_EQ(ex.sequences, (std::vector<std::string>{"td_yaw"}));
-  EXPECT_EQ(ex.modes, (std::vector<std::string>{"baseline", "pre", "post"}));
-  ASSERT_EQ(ex.pairs.size(), 3u * kQueryFrames);
+  EXPECT_EQ(ex.modes, (std::vector<std::string>{"baseline", "pre", "post", "weighted"}));
+  const size_t M = ex.modes.size();  // columns per group in the tables
+  ASSERT_EQ(ex.pairs.size(), M * kQueryFrames);
   for (const auto& p : ex.pairs) {
     EXPECT_FALSE(p.map_frame.empty()) << p.query;
     EXPECT_GT(p.retrieval_score, 0) << p.query;
@@ -106,6 +107,15 @@ TEST(RelposeExperiment, BaselineEstimatesAccuratelyWithAnyThreadCount) {
     EXPECT_LT(s->mean_rotation_deg, 8.0);
     EXPECT_LT(s->median_all_rotation_deg, 8.0);
   }
+  // weighted (every match, weighed by its semantics) on the same pairs: about the baseline
+  // (when written: mean rotation error 3.1 deg).
+  const RelposeModeStats* w = ex.find("td_yaw", "weighted");
+  ASSERT_NE(w, nullptr);
+  SCOPED_TRACE(w->toJson().dump());
+  EXPECT_EQ(w->pairs, kQueryFrames);
+  EXPECT_GE(w->estimated_rate, 0.75);
+  EXPECT_LT(w->mean_rotation_deg, 6.0);
+  EXPECT_EQ(w->mean_matches, b->mean_matches);  // the baseline's matches, none discarded
   // The pooled row equals the only sequence's.
   const RelposeModeStats* all = ex.find("all", "baseline");
   ASSERT_NE(all, nullptr);
@@ -116,25 +126,26 @@ TEST(RelposeExperiment, BaselineEstimatesAccuratelyWithAnyThreadCount) {
   ASSERT_EQ(tables.size(), 4u);
   EXPECT_EQ(tables[0].row_names, (std::vector<std::string>{"td_yaw", "all"}));
   EXPECT_EQ(tables[0].columnLabel(0), "error t (deg): baseline");
-  EXPECT_EQ(tables[0].columnLabel(5), "error R (deg): post");
-  EXPECT_EQ(tables[0].cells[0][3].value, b->mean_rotation_deg);
+  EXPECT_EQ(tables[0].columnLabel(M + 2), "error R (deg): post");
+  EXPECT_EQ(tables[0].columnLabel(M + 3), "error R (deg): weighted");
+  EXPECT_EQ(tables[0].cells[0][M].value, b->mean_rotation_deg);
   EXPECT_EQ(tables[1].columnLabel(0), "median t, all pairs (deg): baseline");
   EXPECT_EQ(tables[1].cells[0][0].value, b->median_all_heading_deg);
-  EXPECT_EQ(tables[1].cells[0][3].value, b->median_all_rotation_deg);
-  EXPECT_EQ(tables[2].cells[0][3].value, b->estimated_rate);
+  EXPECT_EQ(tables[1].cells[0][M].value, b->median_all_rotation_deg);
+  EXPECT_EQ(tables[2].cells[0][M].value, b->estimated_rate);
   EXPECT_EQ(tables[2].cells[0][0].value, b->mean_correct_ratio);
   EXPECT_EQ(tables[3].columns.back(), "pairs");
   EXPECT_EQ(tables[3].cells[0].back().value, b->rotation_only_pairs);
-  // Best marks: within each group of three, the best is marked (ties: all equal ones).
+  // Best marks: within each group of M modes, the best is marked (ties: all equal ones).
   for (const Table& t : tables)
-    for (size_t g = 0; g + 3 <= 6; g += 3) {
+    for (size_t g = 0; g + M <= 2 * M; g += M) {
       int marked = 0, finite = 0;
-      for (size_t c = g; c < g + 3; ++c) {
+      for (size_t c = g; c < g + M; ++c) {
         marked += t.cells[0][c].best;
         finite += std::isfinite(t.cells[0][c].value);
       }
       if (finite >= 2) {
-        EXPECT_GE(marked, 1) << t.title << " group " << g / 3;
+        EXPECT_GE(marked, 1) << t.title << " group " << g / M;
       }
     }
 
@@ -152,11 +163,15 @@ TEST(RelposeExperiment, LearnedRowsUseTheSamePairs) {
   o.threads = 2;
   o.two_view.matcher = MatcherOptions::mutualNearest();
   o.pair_extractor = ExtractorOptions::xfeat(0, test::xfeatModel().string());
+  o.modes = {TwoViewMode::kBaseline, TwoViewMode::kPre, TwoViewMode::kPost};  // as the demo's
   const RelposeExperiment learned = runRelposeExperiment(fixture().map, fixture().dir / "data", o);
-  ASSERT_EQ(learned.pairs.size(), classical.pairs.size());
-  for (size_t i = 0; i < learned.pairs.size(); ++i) {
-    EXPECT_EQ(learned.pairs[i].map_frame, classical.pairs[i].map_frame);
-    EXPECT_EQ(learned.pairs[i].mode, classical.pairs[i].mode);
+  ASSERT_EQ(learned.pairs.size(), 3u * kQueryFrames);
+  for (const auto& lp : learned.pairs) {  // the classical pair of the same query and mode
+    const auto same = std::find_if(classical.pairs.begin(), classical.pairs.end(), [&](auto& cp) {
+      return cp.query == lp.query && cp.mode == lp.mode;
+    });
+    ASSERT_NE(same, classical.pairs.end()) << lp.query << " " << lp.mode;
+    EXPECT_EQ(lp.map_frame, same->map_frame);
   }
   const RelposeModeStats* b = learned.find("all", "baseline");
   ASSERT_NE(b, nullptr);
@@ -164,9 +179,10 @@ TEST(RelposeExperiment, LearnedRowsUseTheSamePairs) {
   EXPECT_EQ(pairExtractorName(learned), "xfeat");
   const Table t = learnedComparisonTable(classical, learned);
   const std::string c = pairExtractorName(classical);
-  EXPECT_EQ(t.row_names, (std::vector<std::string>{c + " baseline", c + " pre", c + " post",
-                                                   "xfeat baseline", "xfeat pre", "xfeat post"}));
-  EXPECT_EQ(t.cells[3][5].value, b->mean_matches);
+  EXPECT_EQ(t.row_names,
+            (std::vector<std::string>{c + " baseline", c + " pre", c + " post", c + " weighted",
+                                      "xfeat baseline", "xfeat pre", "xfeat post"}));
+  EXPECT_EQ(t.cells[4][5].value, b->mean_matches);
 }
 
 // Writes semloc's own baseline features and matches of the experiment's pairs as hloc's files

@@ -175,7 +175,29 @@ RelativePoseResult estimateRelativePose(const std::vector<Eigen::Vector2d>& x0,
   }
   if (E.empty() || E.rows < 3) return r;
   // findEssentialMat may stack several solutions; the first is the best-scoring.
-  E = E.rowRange(0, 3).clone();
+  Eigen::Matrix3d E_best;
+  cv::cv2eigen(E.rowRange(0, 3), E_best);
+  std::vector<char> inliers(x0.size());
+  for (size_t i = 0; i < x0.size(); ++i) inliers[i] = mask.at<uchar>(static_cast<int>(i)) != 0;
+  return poseFromEssential(x0, x1, E_best, inliers, mean_focal, options);
+}
+
+RelativePoseResult poseFromEssential(const std::vector<Eigen::Vector2d>& x0,
+                                     const std::vector<Eigen::Vector2d>& x1,
+                                     const Eigen::Matrix3d& E_in, const std::vector<char>& inliers,
+                                     double mean_focal, const RelativePoseOptions& options) {
+  require(x0.size() == x1.size() && inliers.size() == x0.size(),
+          "relative pose: correspondence and inlier lists differ in size");
+  RelativePoseResult r;
+  r.inliers.assign(x0.size(), 0);
+  std::vector<cv::Point2d> p0(x0.size()), p1(x1.size());
+  for (size_t i = 0; i < x0.size(); ++i) {
+    p0[i] = {x0[i].x(), x0[i].y()};
+    p1[i] = {x1[i].x(), x1[i].y()};
+  }
+  cv::Mat E, mask(static_cast<int>(x0.size()), 1, CV_8U);
+  cv::eigen2cv(E_in, E);
+  for (size_t i = 0; i < x0.size(); ++i) mask.at<uchar>(static_cast<int>(i)) = inliers[i] ? 1 : 0;
   cv::Mat R, t;
   cv::Mat pose_mask = mask.clone();
   const int good = cv::recoverPose(E, p0, p1, cv::Mat::eye(3, 3, CV_64F), R, t, pose_mask);

@@ -40,6 +40,15 @@ RelativePoseResult estimateRelativePose(const std::vector<Eigen::Vector2d>& x0,
                                         const std::vector<Eigen::Vector2d>& x1, double mean_focal,
                                         const RelativePoseOptions& options);
 
+// What estimateRelativePose does after its RANSAC, for an essential matrix and its inliers from
+// any RANSAC (estimateRelativePoseWeighted's): the cheirality check to pick R, t (OpenCV's
+// recoverPose on the inliers), the rotation-only model when too few inliers pass it, then the
+// refinement rounds.
+RelativePoseResult poseFromEssential(const std::vector<Eigen::Vector2d>& x0,
+                                     const std::vector<Eigen::Vector2d>& x1,
+                                     const Eigen::Matrix3d& E, const std::vector<char>& inliers,
+                                     double mean_focal, const RelativePoseOptions& options);
+
 // Sampson error (normalised units, not squared) of a correspondence under E.
 double sampsonError(const Eigen::Matrix3d& E, const Eigen::Vector2d& x0, const Eigen::Vector2d& x1);
 

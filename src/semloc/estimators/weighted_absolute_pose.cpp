@@ -66,7 +66,8 @@ bool uniformTrust(const WeightedCorrespondences& w) {
                                             std::not_equal_to<>()) == w.weights.end();
 }
 
-// Correspondence indexes from the most trusted to the least (stable).
+}  // namespace
+
 std::vector<size_t> trustOrder(const std::vector<double>& weights) {
   std::vector<size_t> order(weights.size());
   std::iota(order.begin(), order.end(), 0);
@@ -75,26 +76,22 @@ std::vector<size_t> trustOrder(const std::vector<double>& weights) {
   return order;
 }
 
-// Draws the sample of iteration t (1-based): the newest member of the growing set and three
-// others from it, or four from all once the schedule is past.
-void drawSample(Random& rng, const std::vector<size_t>& order, const std::vector<int>& schedule,
-                int t, size_t idx[4]) {
+void drawProsacSample(Random& rng, const std::vector<size_t>& order,
+                      const std::vector<int>& schedule, int t, int m, size_t* idx) {
   const int N = static_cast<int>(order.size());
-  int n = 4;
+  int n = m;
   while (n < N && schedule[n] < t) ++n;
   const bool progressive = schedule[n] >= t;
   int k = 0;
   if (progressive) idx[k++] = order[n - 1];
   const int pool = progressive ? n - 1 : N;
-  while (k < 4) {
+  while (k < m) {
     const size_t cand = order[rng.below(pool)];
     bool fresh = true;
     for (int j = 0; j < k; ++j) fresh = fresh && idx[j] != cand;
     if (fresh) idx[k++] = cand;
   }
 }
-
-}  // namespace
 
 WeightedPoseResult estimateAbsolutePoseWeighted(const std::vector<Eigen::Vector2d>& pixels,
                                                 const std::vector<Eigen::Vector3d>& points_world,
@@ -131,7 +128,7 @@ WeightedPoseResult estimateAbsolutePoseWeighted(const std::vector<Eigen::Vector2
   for (int it = 0; it < options.max_iterations && it < needed; ++it) {
     best.iterations = it + 1;
     size_t idx[4];
-    drawSample(rng, order, schedule, it + 1, idx);
+    drawProsacSample(rng, order, schedule, it + 1, 4, idx);
     Rigid3 T;
     if (!poseFromSample(normalized, pixels, points_world, idx, camera, options.inlier_px, T))
       continue;

@@ -1,9 +1,11 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <vector>
 
 #include "semloc/estimators/absolute_pose.h"
+#include "semloc/util/random.h"
 
 namespace semloc {
 
@@ -55,5 +57,14 @@ WeightedPoseResult estimateAbsolutePoseWeighted(const std::vector<Eigen::Vector2
 // all, schedule[n] is the sample (1-based) from which the hypothesis set holds the n most trusted
 // correspondences (n = m..N; entries below m are 0). Exposed for its test.
 std::vector<int> prosacSchedule(int n_points, int sample_size, int total_samples);
+
+// Correspondence indexes from the most trusted (largest weight) to the least; stable.
+std::vector<size_t> trustOrder(const std::vector<double>& weights);
+
+// The PROSAC sample of iteration t (1-based) of size m: the newest member of the growing set
+// (prosacSchedule) and m - 1 others from it, or m from all once the schedule is past. `order`
+// from trustOrder; idx receives m distinct correspondence indexes (order.size() >= m).
+void drawProsacSample(Random& rng, const std::vector<size_t>& order,
+                      const std::vector<int>& schedule, int t, int m, size_t* idx);
 
 }  // namespace semloc

@@ -61,4 +61,14 @@ MatchSemantics matchSemantics(const LabelSet& query_labels, int landmark_class,
   return MatchSemantics::kUnlabelled;
 }
 
+MatchSemantics pairMatchSemantics(const LabelSet& labels0, const LabelSet& labels1,
+                                  const ClassMasks& classes) {
+  const LabelSet static0 = labels0 & classes.statik, static1 = labels1 & classes.statik;
+  if (static0.intersects(static1)) return MatchSemantics::kStaticSameClass;
+  if (labels0.intersects(classes.movable) || labels1.intersects(classes.movable))
+    return MatchSemantics::kMovable;
+  if (static0 && static1) return MatchSemantics::kInconsistent;
+  return MatchSemantics::kUnlabelled;
+}
+
 }  // namespace semloc

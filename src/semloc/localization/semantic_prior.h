@@ -40,4 +40,11 @@ struct SemanticPriorOptions {
 MatchSemantics matchSemantics(const LabelSet& query_labels, int landmark_class,
                               const ClassMasks& classes);
 
+// The same for a 2D-2D match between the keypoints of two images (the relative-pose
+// experiment's `weighted` mode): static same class when both carry a common static class, then
+// movable when either lies in a movable box, class-inconsistent when both are static but share
+// no class, else unlabelled.
+MatchSemantics pairMatchSemantics(const LabelSet& labels0, const LabelSet& labels1,
+                                  const ClassMasks& classes);
+
 }  // namespace semloc

@@ -275,6 +275,8 @@ std::optional<RelposeExperiment> relposeLearned(const DemoOptions& o, const Spar
   ro.two_view.matcher = MatcherOptions::mutualNearest();
   ro.two_view.matcher.seed = o.seed;
   ro.pair_extractor = ExtractorOptions::xfeat(0, o.model);
+  // The paper's three modes: XFeat's rows are most of the demo's time (issue 15).
+  ro.modes = {TwoViewMode::kBaseline, TwoViewMode::kPre, TwoViewMode::kPost};
   RelposeProgress rp;
   if (progress) rp = [&progress](size_t d, size_t t) { progress("relpose xfeat", d, t); };
   RelposeExperiment relpose = runRelposeExperiment(full, dataset, ro, rp);

@@ -21,7 +21,8 @@ namespace semloc {
 // evaluated against the ground truth (the survey's and the query's groundtruth.txt).
 struct RelposeExperimentOptions {
   std::vector<std::string> sequences;  // empty: every sequence folder except map_survey
-  std::vector<TwoViewMode> modes = {TwoViewMode::kBaseline, TwoViewMode::kPre, TwoViewMode::kPost};
+  std::vector<TwoViewMode> modes = {TwoViewMode::kBaseline, TwoViewMode::kPre, TwoViewMode::kPost,
+                                    TwoViewMode::kWeighted};
   // Matcher, pose, correct-match and accuracy settings; `extractor` and `mode` are replaced by
   // the map's extractor and each mode in turn. static_only (default): pre/post on the static
   // classes only, the paper's filter; false: every detected class.

@@ -1,5 +1,6 @@
 #include "semloc/pipeline/two_view.h"
 
+#include "semloc/estimators/weighted_relative_pose.h"
 #include "semloc/matching/semantic_filter.h"
 #include "semloc/util/error.h"
 #include "semloc/util/stopwatch.h"
@@ -7,7 +8,7 @@
 namespace semloc {
 
 const std::vector<std::string>& twoViewModeNames() {
-  static const std::vector<std::string> names = {"baseline", "pre", "post"};
+  static const std::vector<std::string> names = {"baseline", "pre", "post", "weighted"};
   return names;
 }
 
@@ -31,6 +32,7 @@ void TwoViewOptions::Check() const {
   require(correct.epipolar_threshold > 0, "correct-match threshold must be > 0");
   require(accurate_rotation_deg > 0 && accurate_heading_deg > 0, "accuracy bounds must be > 0");
   require(pre_pass_budget >= 1, "pre pass budget must be >= 1");
+  prior.Check();
 }
 
 namespace {
@@ -100,6 +102,7 @@ std::vector<cv::DMatch> twoViewMatches(const TwoViewResult& r, const LabelSet& c
   const auto signs1 = laplacianSigns(r.features1.keypoints, options.extractor.name);
   switch (options.mode) {
     case TwoViewMode::kBaseline:
+    case TwoViewMode::kWeighted:
       return matchDescriptors(r.features0.descriptors, signs0, r.features1.descriptors, signs1,
                               r.features0.norm, options.matcher);
     case TwoViewMode::kPre:
@@ -114,9 +117,28 @@ std::vector<cv::DMatch> twoViewMatches(const TwoViewResult& r, const LabelSet& c
   return {};
 }
 
-// The matches as normalised coordinates, then the five-point relative pose.
-void twoViewPose(const TwoViewImage& a, const TwoViewImage& b, const TwoViewOptions& options,
-                 TwoViewResult& r) {
+// weighted: the prior of each match from the semantics of its two keypoints.
+std::vector<double> matchWeights(const TwoViewResult& r, const ClassSet& classes,
+                                 const SemanticPriorOptions& prior) {
+  const ClassMasks masks{classes.staticMask(), classes.movableMask()};
+  std::vector<double> w;
+  w.reserve(r.matches.size());
+  for (const auto& m : r.matches)
+    w.push_back(
+        prior.weight(pairMatchSemantics(r.labels0[m.queryIdx], r.labels1[m.trainIdx], masks)));
+  return w;
+}
+
+// The labels a mode reads: weighted needs the movable classes too (negative evidence).
+LabelSet labelFilter(const ClassSet& classes, const TwoViewOptions& options) {
+  if (options.mode == TwoViewMode::kWeighted) return classes.allMask();
+  return options.static_only ? classes.staticMask() : classes.allMask();
+}
+
+// The matches as normalised coordinates, then the five-point relative pose (weighted: with the
+// matches' priors).
+void twoViewPose(const TwoViewImage& a, const TwoViewImage& b, const ClassSet& classes,
+                 const TwoViewOptions& options, TwoViewResult& r) {
   r.x0.reserve(r.matches.size());
   r.x1.reserve(r.matches.size());
   for (const auto& m : r.matches) {
@@ -126,7 +148,12 @@ void twoViewPose(const TwoViewImage& a, const TwoViewImage& b, const TwoViewOpti
     r.x1.push_back(b.camera.pixelToNormalized({p1.x, p1.y}));
   }
   const double focal = 0.5 * (a.camera.meanFocal() + b.camera.meanFocal());
-  r.pose = estimateRelativePose(r.x0, r.x1, focal, options.pose);
+  if (options.mode != TwoViewMode::kWeighted) {
+    r.pose = estimateRelativePose(r.x0, r.x1, focal, options.pose);
+    return;
+  }
+  r.weights = matchWeights(r, classes, options.prior);
+  r.pose = estimateRelativePoseWeighted(r.x0, r.x1, r.weights, focal, options.pose);
 }
 
 }  // namespace
@@ -134,7 +161,7 @@ void twoViewPose(const TwoViewImage& a, const TwoViewImage& b, const TwoViewOpti
 TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const ClassSet& classes,
                          const TwoViewOptions& options) {
   options.Check();
-  const LabelSet class_filter = options.static_only ? classes.staticMask() : classes.allMask();
+  const LabelSet class_filter = labelFilter(classes, options);
   const auto extractor = createExtractor(options.extractor);
   const bool masked = options.mode == TwoViewMode::kPre;
   TwoViewResult r;
@@ -144,7 +171,7 @@ TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const Cla
   r.ms_features = timer.lapMs();
   r.matches = twoViewMatches(r, class_filter, options);
   r.ms_matching = timer.lapMs();
-  twoViewPose(a, b, options, r);
+  twoViewPose(a, b, classes, options, r);
   r.ms_pose = timer.ms();
   return r;
 }
@@ -156,13 +183,13 @@ TwoViewResult runTwoViewExternal(const TwoViewImage& a, const TwoViewImage& b,
   if (options.mode == TwoViewMode::kPre)
     throw OptionError(
         "two-view mode 'pre' detects features inside the boxes with semloc's extractor; "
-        "external matches run in 'baseline' or 'post'");
+        "external matches run in 'baseline', 'post' or 'weighted'");
   const int n0 = static_cast<int>(external.keypoints0.size());
   const int n1 = static_cast<int>(external.keypoints1.size());
   for (const auto& m : external.matches)
     require(m.queryIdx >= 0 && m.queryIdx < n0 && m.trainIdx >= 0 && m.trainIdx < n1,
             "external match out of range");
-  const LabelSet class_filter = options.static_only ? classes.staticMask() : classes.allMask();
+  const LabelSet class_filter = labelFilter(classes, options);
   TwoViewResult r;
   Stopwatch timer;
   r.features0.keypoints = external.keypoints0;
@@ -173,7 +200,7 @@ TwoViewResult runTwoViewExternal(const TwoViewImage& a, const TwoViewImage& b,
                   ? filterClassConsistent(external.matches, r.labels0, r.labels1)
                   : external.matches;
   timer.lapMs();
-  twoViewPose(a, b, options, r);
+  twoViewPose(a, b, classes, options, r);
   r.ms_pose = timer.ms();
   return r;
 }

@@ -8,6 +8,7 @@
 #include "semloc/estimators/relative_pose.h"
 #include "semloc/evaluation/two_view_metrics.h"
 #include "semloc/features/extractor.h"
+#include "semloc/localization/semantic_prior.h"
 #include "semloc/matching/matcher.h"
 #include "semloc/pipeline/class_passes.h"
 #include "semloc/semantic/classes.h"
@@ -21,7 +22,10 @@ namespace semloc {
 //   pre:  features detected only inside boxes (one pass per class by default), matched only
 //         between keypoints of the same class (ratio test within the class), pooled.
 //   post: match everything (ratio test over all features), keep class-consistent matches.
-enum class TwoViewMode { kBaseline, kPre, kPost };
+//   weighted: match everything, discard nothing; each match weighs its semantics
+//         (pairMatchSemantics, SemanticPriorOptions) in a five-point RANSAC with ordered
+//         sampling and a weighted score (estimateRelativePoseWeighted; beyond the paper, issue 14).
+enum class TwoViewMode { kBaseline, kPre, kPost, kWeighted };
 std::string twoViewModeName(TwoViewMode mode);
 TwoViewMode twoViewModeFromName(const std::string& name);  // throws OptionError
 const std::vector<std::string>& twoViewModeNames();        // in TwoViewMode order
@@ -39,6 +43,7 @@ struct TwoViewOptions {
   ExtractorOptions extractor;
   MatcherOptions matcher;
   RelativePoseOptions pose;
+  SemanticPriorOptions prior;  // weighted: the weight of each kind of match
   CorrectMatchOptions correct;
   double accurate_rotation_deg = 5.0;  // "accurate": rotation error below this ...
   double accurate_heading_deg = 30.0;  // ... and heading error below this
@@ -61,6 +66,7 @@ struct TwoViewResult {
   std::vector<LabelSet> labels0, labels1;
   std::vector<cv::DMatch> matches;      // queryIdx -> features0, trainIdx -> features1
   std::vector<Eigen::Vector2d> x0, x1;  // normalised undistorted coordinates of the matches
+  std::vector<double> weights;          // weighted: each match's prior (else empty)
   RelativePoseResult pose;
   double ms_features = 0, ms_matching = 0, ms_pose = 0;
 };
@@ -78,9 +84,10 @@ struct ExternalMatches {
 };
 
 // The pair's pose from external matches: baseline keeps them all, post keeps the
-// class-consistent ones (each keypoint labelled from its image's detections, as runTwoView
-// labels its own features); pre, which detects inside the boxes, needs semloc's own features
-// and throws OptionError. No extraction or matching is done (ms_features, ms_matching: 0).
+// class-consistent ones, weighted weighs them all (each keypoint labelled from its image's
+// detections, as runTwoView labels its own features); pre, which detects inside the boxes, needs
+// semloc's own features and throws OptionError. No extraction or matching is done (ms_features,
+// ms_matching: 0).
 TwoViewResult runTwoViewExternal(const TwoViewImage& a, const TwoViewImage& b,
                                  const ExternalMatches& external, const ClassSet& classes,
                                  const TwoViewOptions& options);

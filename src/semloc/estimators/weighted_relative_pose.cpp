@@ -1,0 +1,155 @@
+#include "semloc/estimators/weighted_relative_pose.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+
+#include "semloc/estimators/ransac_bound.h"
+#include "semloc/estimators/weighted_absolute_pose.h"
+#include "semloc/util/error.h"
+#include "semloc/util/random.h"
+
+namespace semloc {
+
+namespace {
+
+constexpr int kSample = 5;
+
+struct Hypothesis {
+  Eigen::Matrix3d E = Eigen::Matrix3d::Zero();
+  double score = 0;
+  int inliers = 0;
+};
+
+// Every essential matrix of OpenCV's five-point solver for one sample of five (with exactly five
+// correspondences findEssentialMat returns all of its solutions, stacked).
+std::vector<Eigen::Matrix3d> fivePointSolutions(const std::vector<Eigen::Vector2d>& x0,
+                                                const std::vector<Eigen::Vector2d>& x1,
+                                                const size_t* idx, double thr) {
+  std::vector<cv::Point2d> p0(kSample), p1(kSample);
+  for (int k = 0; k < kSample; ++k) {
+    p0[k] = {x0[idx[k]].x(), x0[idx[k]].y()};
+    p1[k] = {x1[idx[k]].x(), x1[idx[k]].y()};
+  }
+  cv::Mat E;
+  try {
+    E = cv::findEssentialMat(p0, p1, cv::Mat::eye(3, 3, CV_64F), cv::RANSAC, 0.99, thr);
+  } catch (const cv::Exception&) {
+    return {};  // a degenerate sample
+  }
+  std::vector<Eigen::Matrix3d> out;
+  for (int r = 0; r + 3 <= E.rows; r += 3) {
+    Eigen::Matrix3d e;
+    cv::cv2eigen(E.rowRange(r, r + 3), e);
+    if (e.allFinite()) out.push_back(e);
+  }
+  return out;
+}
+
+Hypothesis scoreEssential(const Eigen::Matrix3d& E, const std::vector<Eigen::Vector2d>& x0,
+                          const std::vector<Eigen::Vector2d>& x1,
+                          const std::vector<double>& weights, double thr) {
+  Hypothesis h;
+  h.E = E;
+  for (size_t i = 0; i < x0.size(); ++i) {
+    if (!(sampsonError(E, x0[i], x1[i]) < thr)) continue;
+    h.score += weights[i];
+    ++h.inliers;
+  }
+  return h;
+}
+
+// PROSAC's maximality bound (Chum & Matas 2005, simplified): for the best hypothesis, k[n] is
+// the RANSAC bound of its inlier share among the n most trusted correspondences (ignored while
+// fewer than 2 x 5 of them are inliers, the non-randomness guard), and bound[n] = min over
+// n' >= n of k[n']. The loop may stop at iteration t once t >= bound[n(t)]: every sample so far
+// was drawn within the n(t) most trusted.
+std::vector<int> maximalityBound(const std::vector<size_t>& order, const std::vector<char>& inl,
+                                 double confidence, int max_iterations) {
+  const int n = static_cast<int>(order.size());
+  std::vector<int> bound(static_cast<size_t>(n) + 1, max_iterations);
+  int count = 0;
+  std::vector<int> k(static_cast<size_t>(n) + 1, max_iterations);
+  for (int i = 1; i <= n; ++i) {
+    count += inl[order[static_cast<size_t>(i - 1)]];
+    if (i >= kSample && count >= 2 * kSample)
+      k[i] =
+          ransacSamplesNeeded(static_cast<double>(count) / i, kSample, confidence, max_iterations);
+  }
+  for (int i = n; i >= 0; --i) bound[i] = std::min(k[i], i < n ? bound[i + 1] : max_iterations);
+  return bound;
+}
+
+std::vector<char> inlierMask(const Eigen::Matrix3d& E, const std::vector<Eigen::Vector2d>& x0,
+                             const std::vector<Eigen::Vector2d>& x1, double thr) {
+  std::vector<char> inl(x0.size());
+  for (size_t i = 0; i < x0.size(); ++i) inl[i] = sampsonError(E, x0[i], x1[i]) < thr;
+  return inl;
+}
+
+// The size of the growing set at iteration t (drawProsacSample's).
+int setSize(const std::vector<int>& schedule, int t, int n) {
+  int size = kSample;
+  while (size < n && schedule[size] < t) ++size;
+  return size;
+}
+
+bool uniform(const std::vector<double>& w) {
+  return std::adjacent_find(w.begin(), w.end(), std::not_equal_to<>()) == w.end();
+}
+
+// The ordered-sampling loop: the best-scored essential matrix (inliers 0 when none).
+Hypothesis weightedRansac(const std::vector<Eigen::Vector2d>& x0,
+                          const std::vector<Eigen::Vector2d>& x1,
+                          const std::vector<double>& weights, double thr,
+                          const RelativePoseOptions& options) {
+  const int n = static_cast<int>(x0.size());
+  const std::vector<size_t> order = trustOrder(weights);
+  const std::vector<int> schedule = prosacSchedule(n, kSample, options.max_iterations);
+  Random rng(options.seed);
+  Hypothesis best;
+  std::vector<int> bound(static_cast<size_t>(n) + 1, options.max_iterations);
+  for (int t = 1; t <= options.max_iterations; ++t) {
+    if (t > bound[static_cast<size_t>(setSize(schedule, t, n))]) break;
+    size_t idx[kSample];
+    drawProsacSample(rng, order, schedule, t, kSample, idx);
+    bool improved = false;
+    for (const Eigen::Matrix3d& E : fivePointSolutions(x0, x1, idx, thr)) {
+      const Hypothesis h = scoreEssential(E, x0, x1, weights, thr);
+      if (h.score > best.score || (h.score == best.score && h.inliers > best.inliers)) {
+        best = h;
+        improved = true;
+      }
+    }
+    if (improved)
+      bound = maximalityBound(order, inlierMask(best.E, x0, x1, thr), options.confidence,
+                              options.max_iterations);
+  }
+  return best;
+}
+
+}  // namespace
+
+RelativePoseResult estimateRelativePoseWeighted(const std::vector<Eigen::Vector2d>& x0,
+                                                const std::vector<Eigen::Vector2d>& x1,
+                                                const std::vector<double>& weights,
+                                                double mean_focal,
+                                                const RelativePoseOptions& options) {
+  options.Check();
+  require(x0.size() == x1.size() && weights.size() == x0.size(),
+          "weighted relative pose: correspondence and weight lists differ in size");
+  require(mean_focal > 0, "relative pose: focal length must be > 0");
+  for (const double w : weights)
+    require(w > 0 && std::isfinite(w), "weighted relative pose: every weight must be > 0");
+  if (uniform(weights)) return estimateRelativePose(x0, x1, mean_focal, options);
+  RelativePoseResult none;
+  none.inliers.assign(x0.size(), 0);
+  if (static_cast<int>(x0.size()) < options.min_matches) return none;
+  const double thr = options.threshold_px / mean_focal;
+  const Hypothesis best = weightedRansac(x0, x1, weights, thr, options);
+  if (best.inliers < options.min_matches) return none;
+  return poseFromEssential(x0, x1, best.E, inlierMask(best.E, x0, x1, thr), mean_focal, options);
+}
+
+}  // namespace semloc
