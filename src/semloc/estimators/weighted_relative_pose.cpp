@@ -47,12 +47,34 @@ std::vector<Eigen::Matrix3d> fivePointSolutions(const std::vector<Eigen::Vector2
   return out;
 }
 
+// The correspondences in trust order, and the weight still to come after each position (for
+// scoring's early exit).
+struct TrustOrder {
+  std::vector<size_t> order;
+  std::vector<double> rest;  // rest[k] = sum of the weights of order[k..]
+};
+
+TrustOrder trustOrderWithRest(const std::vector<double>& weights) {
+  TrustOrder t{trustOrder(weights), std::vector<double>(weights.size() + 1, 0.0)};
+  for (size_t k = weights.size(); k-- > 0;) t.rest[k] = t.rest[k + 1] + weights[t.order[k]];
+  return t;
+}
+
+// The weighted score of E, the correspondences visited in trust order. It stops (score
+// incomplete, inliers -1) once even every remaining correspondence could not lift it to
+// `to_beat`: such a hypothesis can neither win nor tie, so the result is the full scoring's.
 Hypothesis scoreEssential(const Eigen::Matrix3d& E, const std::vector<Eigen::Vector2d>& x0,
                           const std::vector<Eigen::Vector2d>& x1,
-                          const std::vector<double>& weights, double thr) {
+                          const std::vector<double>& weights, const TrustOrder& trust, double thr,
+                          double to_beat) {
   Hypothesis h;
   h.E = E;
-  for (size_t i = 0; i < x0.size(); ++i) {
+  for (size_t k = 0; k < trust.order.size(); ++k) {
+    if (h.score + trust.rest[k] < to_beat) {
+      h.inliers = -1;
+      return h;
+    }
+    const size_t i = trust.order[k];
     if (!(sampsonError(E, x0[i], x1[i]) < thr)) continue;
     h.score += weights[i];
     ++h.inliers;
@@ -62,7 +84,8 @@ Hypothesis scoreEssential(const Eigen::Matrix3d& E, const std::vector<Eigen::Vec
 
 // PROSAC's maximality bound (Chum & Matas 2005, simplified): for the best hypothesis, k[n] is
 // the RANSAC bound of its inlier share among the n most trusted correspondences (ignored while
-// fewer than 2 x 5 of them are inliers, the non-randomness guard), and bound[n] = min over
+// fewer than 2 x 5 of them are inliers, the non-randomness guard, except for all of them, which
+// is plain RANSAC's bound), and bound[n] = min over
 // n' >= n of k[n']. The loop may stop at iteration t once t >= bound[n(t)]: every sample so far
 // was drawn within the n(t) most trusted.
 std::vector<int> maximalityBound(const std::vector<size_t>& order, const std::vector<char>& inl,
@@ -73,7 +96,7 @@ std::vector<int> maximalityBound(const std::vector<size_t>& order, const std::ve
   std::vector<int> k(static_cast<size_t>(n) + 1, max_iterations);
   for (int i = 1; i <= n; ++i) {
     count += inl[order[static_cast<size_t>(i - 1)]];
-    if (i >= kSample && count >= 2 * kSample)
+    if (i >= kSample && (count >= 2 * kSample || i == n))  // i == n: plain RANSAC's bound
       k[i] =
           ransacSamplesNeeded(static_cast<double>(count) / i, kSample, confidence, max_iterations);
   }
@@ -105,7 +128,8 @@ Hypothesis weightedRansac(const std::vector<Eigen::Vector2d>& x0,
                           const std::vector<double>& weights, double thr,
                           const RelativePoseOptions& options) {
   const int n = static_cast<int>(x0.size());
-  const std::vector<size_t> order = trustOrder(weights);
+  const TrustOrder trust = trustOrderWithRest(weights);
+  const std::vector<size_t>& order = trust.order;
   const std::vector<int> schedule = prosacSchedule(n, kSample, options.max_iterations);
   Random rng(options.seed);
   Hypothesis best;
@@ -116,7 +140,8 @@ Hypothesis weightedRansac(const std::vector<Eigen::Vector2d>& x0,
     drawProsacSample(rng, order, schedule, t, kSample, idx);
     bool improved = false;
     for (const Eigen::Matrix3d& E : fivePointSolutions(x0, x1, idx, thr)) {
-      const Hypothesis h = scoreEssential(E, x0, x1, weights, thr);
+      const Hypothesis h = scoreEssential(E, x0, x1, weights, trust, thr, best.score);
+      if (h.inliers < 0) continue;
       if (h.score > best.score || (h.score == best.score && h.inliers > best.inliers)) {
         best = h;
         improved = true;
