@@ -87,8 +87,8 @@ TEST_F(CliRelpose, NanPoseAndBadOptions) {
 // objects.
 TEST_F(CliRelpose, RelposeAllModesOnSyntheticPairs) {
   std::map<std::string, nlohmann::json> summaries;
-  for (const std::string mode :
-       {"baseline", "pre --all-classes", "post --all-classes", "pre", "post --static-only"}) {
+  for (const std::string mode : {"baseline", "pre --all-classes", "post --all-classes", "pre",
+                                 "post --static-only", "weighted"}) {
     std::string name = mode.substr(0, mode.find(' '));
     if (mode.find("all-classes") == std::string::npos && name != "baseline") name += "_static";
     const auto out = tmp / ("out_" + name);
@@ -108,12 +108,17 @@ TEST_F(CliRelpose, RelposeAllModesOnSyntheticPairs) {
     EXPECT_TRUE(std::filesystem::exists(out / "pairs.csv"));
     EXPECT_TRUE(std::filesystem::exists(out / "draw" / "0__1.png"));
   }
-  for (const std::string name : {"baseline", "pre_static", "post_static"}) {
+  for (const std::string name : {"baseline", "pre_static", "post_static", "weighted_static"}) {
     const auto& t = summaries[name]["translation"];
     EXPECT_EQ(t["estimated"], 5) << name;
     // Matches on three small objects constrain the heading less well than a whole wall: one of
     // five pairs may miss the 30 deg heading bound in the semantic modes.
-    EXPECT_GE(t["accurate"].get<int>(), name == "baseline" ? 5 : 4) << name;
+    // weighted, when written: 3 of 5 (two headings off by more than 30 deg; its score leans on
+    // the static objects' matches, as pre and post do).
+    EXPECT_GE(t["accurate"].get<int>(), name == "baseline"          ? 5
+                                        : name == "weighted_static" ? 3
+                                                                    : 4)
+        << name;
     EXPECT_LT(t["median_rotation_deg"].get<double>(), 1.0) << name;
     EXPECT_LT(t["median_heading_deg"].get<double>(), 10.0) << name;
   }
@@ -122,6 +127,8 @@ TEST_F(CliRelpose, RelposeAllModesOnSyntheticPairs) {
   };
   EXPECT_LT(summaries["post"]["mean_matches"].get<double>(),
             summaries["baseline"]["mean_matches"].get<double>());
+  // weighted discards no match: the baseline's matches, each weighed by its semantics.
+  EXPECT_EQ(summaries["weighted_static"]["mean_matches"], summaries["baseline"]["mean_matches"]);
   // Static-only filtering removes the bag's wrong matches: a higher share of correct matches.
   EXPECT_GT(ratio("post_static"), ratio("baseline"));
   EXPECT_GT(ratio("pre_static"), ratio("baseline"));

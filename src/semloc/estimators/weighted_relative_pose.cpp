@@ -82,40 +82,11 @@ Hypothesis scoreEssential(const Eigen::Matrix3d& E, const std::vector<Eigen::Vec
   return h;
 }
 
-// PROSAC's maximality bound (Chum & Matas 2005, simplified): for the best hypothesis, k[n] is
-// the RANSAC bound of its inlier share among the n most trusted correspondences (ignored while
-// fewer than 2 x 5 of them are inliers, the non-randomness guard, except for all of them, which
-// is plain RANSAC's bound), and bound[n] = min over
-// n' >= n of k[n']. The loop may stop at iteration t once t >= bound[n(t)]: every sample so far
-// was drawn within the n(t) most trusted.
-std::vector<int> maximalityBound(const std::vector<size_t>& order, const std::vector<char>& inl,
-                                 double confidence, int max_iterations) {
-  const int n = static_cast<int>(order.size());
-  std::vector<int> bound(static_cast<size_t>(n) + 1, max_iterations);
-  int count = 0;
-  std::vector<int> k(static_cast<size_t>(n) + 1, max_iterations);
-  for (int i = 1; i <= n; ++i) {
-    count += inl[order[static_cast<size_t>(i - 1)]];
-    if (i >= kSample && (count >= 2 * kSample || i == n))  // i == n: plain RANSAC's bound
-      k[i] =
-          ransacSamplesNeeded(static_cast<double>(count) / i, kSample, confidence, max_iterations);
-  }
-  for (int i = n; i >= 0; --i) bound[i] = std::min(k[i], i < n ? bound[i + 1] : max_iterations);
-  return bound;
-}
-
 std::vector<char> inlierMask(const Eigen::Matrix3d& E, const std::vector<Eigen::Vector2d>& x0,
                              const std::vector<Eigen::Vector2d>& x1, double thr) {
   std::vector<char> inl(x0.size());
   for (size_t i = 0; i < x0.size(); ++i) inl[i] = sampsonError(E, x0[i], x1[i]) < thr;
   return inl;
-}
-
-// The size of the growing set at iteration t (drawProsacSample's).
-int setSize(const std::vector<int>& schedule, int t, int n) {
-  int size = kSample;
-  while (size < n && schedule[size] < t) ++size;
-  return size;
 }
 
 bool uniform(const std::vector<double>& w) {
@@ -133,23 +104,22 @@ Hypothesis weightedRansac(const std::vector<Eigen::Vector2d>& x0,
   const std::vector<int> schedule = prosacSchedule(n, kSample, options.max_iterations);
   Random rng(options.seed);
   Hypothesis best;
-  std::vector<int> bound(static_cast<size_t>(n) + 1, options.max_iterations);
-  for (int t = 1; t <= options.max_iterations; ++t) {
-    if (t > bound[static_cast<size_t>(setSize(schedule, t, n))]) break;
+  int needed = options.max_iterations;
+  for (int t = 1; t <= options.max_iterations && t <= needed; ++t) {
     size_t idx[kSample];
     drawProsacSample(rng, order, schedule, t, kSample, idx);
-    bool improved = false;
     for (const Eigen::Matrix3d& E : fivePointSolutions(x0, x1, idx, thr)) {
       const Hypothesis h = scoreEssential(E, x0, x1, weights, trust, thr, best.score);
       if (h.inliers < 0) continue;
       if (h.score > best.score || (h.score == best.score && h.inliers > best.inliers)) {
         best = h;
-        improved = true;
+        // Plain RANSAC's bound on the best hypothesis's share of inliers among all. (PROSAC's
+        // maximality bound over the most trusted prefix stopped too early on clustered static
+        // objects: 1 of 5 accurate pairs on CliRelpose's fixture, against 3 with this bound.)
+        needed = ransacSamplesNeeded(static_cast<double>(h.inliers) / n, kSample,
+                                     options.confidence, options.max_iterations);
       }
     }
-    if (improved)
-      bound = maximalityBound(order, inlierMask(best.E, x0, x1, thr), options.confidence,
-                              options.max_iterations);
   }
   return best;
 }

@@ -15,9 +15,9 @@ namespace semloc {
 //   drawProsacSample) from semloc's seeded generator (options.seed).
 // - Each sample of five gives up to ten essential matrices (OpenCV's five-point solver); each
 //   scores the sum of the weights of its inliers (Sampson error below the threshold, as
-//   estimateRelativePose's RANSAC). The loop stops by PROSAC's maximality bound: the RANSAC
-//   bound of the best hypothesis's inlier share among the n most trusted correspondences, for
-//   the n within which every sample so far was drawn (with at least ten inliers there).
+//   estimateRelativePose's RANSAC); scoring visits the correspondences in trust order and stops
+//   once a hypothesis cannot reach the best score. The loop stops at the RANSAC bound of the
+//   best hypothesis's share of inliers (ransacSamplesNeeded).
 // - The winner goes through poseFromEssential (cheirality, rotation-only, refinement).
 // With every weight equal this is estimateRelativePose itself (the same result).
 RelativePoseResult estimateRelativePoseWeighted(const std::vector<Eigen::Vector2d>& x0,
