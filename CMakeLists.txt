@@ -59,6 +59,14 @@ install(FILES README.md NOTICE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY LICENSES DESTINATION ${CMAKE_INSTALL_DOCDIR})
 include(cmake/package.cmake)
 
+# Every test's timeout is multiplied by this (scripts/dev sanitize sets 4: ASan and TSan run the
+# suite several times slower).
+set(SEMLOC_TEST_TIMEOUT_SCALE 1 CACHE STRING "Factor on every test's timeout")
+function(semloc_timeout var seconds)
+  math(EXPR scaled "${seconds} * ${SEMLOC_TEST_TIMEOUT_SCALE}")
+  set(${var} ${scaled} PARENT_SCOPE)
+endfunction()
+
 if(SEMLOC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -36,7 +36,8 @@ foreach(source ${SEMLOC_FUZZ_TARGETS})
   add_test(NAME fuzz_smoke.${name}
            COMMAND fuzz_smoke_${name} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
                    ${SEMLOC_FUZZ_SMOKE_MUTATIONS} 19)
-  set_tests_properties(fuzz_smoke.${name} PROPERTIES LABELS fuzz-smoke TIMEOUT 300)
+  semloc_timeout(semloc_t 300)
+  set_tests_properties(fuzz_smoke.${name} PROPERTIES LABELS fuzz-smoke TIMEOUT ${semloc_t})
   if(SEMLOC_FUZZ)
     add_executable(fuzz_${name} ${source})
     semloc_fuzz_links(fuzz_${name} ${layer})

@@ -15,7 +15,8 @@ target_compile_definitions(semloc_tests PRIVATE
   SEMLOC_SHARED_DIR="${SEMLOC_SHARED_DIR}"
   SEMLOC_CLI="$<TARGET_FILE:semloc_cli>")
 add_dependencies(semloc_tests semloc_cli)
-gtest_discover_tests(semloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+semloc_timeout(semloc_test_timeout 600)
+gtest_discover_tests(semloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${semloc_test_timeout})
 
 include(layers.cmake)
 include(package/package.cmake)

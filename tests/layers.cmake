@@ -20,7 +20,8 @@ function(semloc_layer_check folder header visibility)
   set(test Layers.${name}_${visibility})
   add_test(NAME ${test} COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target ${target})
   # One build at a time in the build tree.
-  set_tests_properties(${test} PROPERTIES RESOURCE_LOCK semloc_build_tree TIMEOUT 60)
+  semloc_timeout(semloc_t 60)
+  set_tests_properties(${test} PROPERTIES RESOURCE_LOCK semloc_build_tree TIMEOUT ${semloc_t})
   if(visibility STREQUAL "HIDDEN")
     set_tests_properties(${test} PROPERTIES PASS_REGULAR_EXPRESSION
       "${header}: No such file or directory|'${header}' file not found")

@@ -24,7 +24,8 @@ target_link_libraries(semloc_json_same PRIVATE nlohmann_json::nlohmann_json seml
 add_test(NAME Package.Install
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DPREFIX=${SEMLOC_PACKAGE_PREFIX}
           -P ${pkg}/install.cmake)
-set_tests_properties(Package.Install PROPERTIES FIXTURES_SETUP semloc_prefix TIMEOUT 120)
+semloc_timeout(semloc_t1 120)
+set_tests_properties(Package.Install PROPERTIES FIXTURES_SETUP semloc_prefix TIMEOUT ${semloc_t1})
 
 foreach(run build-tree installed)
   if(run STREQUAL "build-tree")
@@ -36,7 +37,8 @@ foreach(run build-tree installed)
     COMMAND ${CMAKE_COMMAND} -DRUN=${run} -DBUILD_CLI=$<TARGET_FILE:semloc_cli>
             -DPREFIX=${SEMLOC_PACKAGE_PREFIX} -DWORK=${SEMLOC_PACKAGE_TMP}/demo
             -DJSON_SAME=$<TARGET_FILE:semloc_json_same> -P ${pkg}/demo_same.cmake)
-  set_tests_properties(${test} PROPERTIES TIMEOUT 600)
+  semloc_timeout(semloc_t2 600)
+  set_tests_properties(${test} PROPERTIES TIMEOUT ${semloc_t2})
 endforeach()
 set_tests_properties(Package.BuildTreeDemoReference PROPERTIES FIXTURES_SETUP semloc_demo_ref)
 set_tests_properties(Package.InstalledDemoMatchesBuildTree PROPERTIES
@@ -46,18 +48,21 @@ add_test(NAME Package.NoTreePathsInBinary
   COMMAND ${CMAKE_COMMAND} -DBINARY=${SEMLOC_PACKAGE_PREFIX}/bin/semloc
           "-DPATHS=${CMAKE_SOURCE_DIR}|${CMAKE_BINARY_DIR}|${SEMLOC_SHARED_DIR}"
           -P ${pkg}/no_paths.cmake)
+semloc_timeout(semloc_t3 60)
 set_tests_properties(Package.NoTreePathsInBinary PROPERTIES
-  FIXTURES_REQUIRED semloc_prefix TIMEOUT 60)
+  FIXTURES_REQUIRED semloc_prefix TIMEOUT ${semloc_t3})
 
 add_test(NAME Package.FindPackageConsumer
   COMMAND ${CMAKE_COMMAND} -DPREFIX=${SEMLOC_PACKAGE_PREFIX} -DSOURCE=${pkg}/consumer
           -DWORK=${SEMLOC_PACKAGE_TMP}/consumer -DCXX=${CMAKE_CXX_COMPILER}
           -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -P ${pkg}/consumer.cmake)
+semloc_timeout(semloc_t4 300)
 set_tests_properties(Package.FindPackageConsumer PROPERTIES
-  FIXTURES_REQUIRED semloc_prefix TIMEOUT 300)
+  FIXTURES_REQUIRED semloc_prefix TIMEOUT ${semloc_t4})
 
 # cpack runs the build's preinstall step: one build-tree job at a time (as the Layers tests).
 add_test(NAME Package.Deb
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DWORK=${SEMLOC_PACKAGE_TMP}/deb
           -P ${pkg}/deb.cmake)
-set_tests_properties(Package.Deb PROPERTIES RESOURCE_LOCK semloc_build_tree TIMEOUT 300)
+semloc_timeout(semloc_t5 300)
+set_tests_properties(Package.Deb PROPERTIES RESOURCE_LOCK semloc_build_tree TIMEOUT ${semloc_t5})
