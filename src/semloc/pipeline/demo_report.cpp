@@ -303,8 +303,10 @@ void addRelposeSection(HtmlReport& rep, const DemoReportInputs& in) {
   rep.addParagraph(
       "Each query frame is paired with its most similar map frame (vocabulary tree); the "
       "essential matrix is estimated without semantics (baseline), with features detected and "
-      "matched within each class (pre) and with class-consistent matches kept after matching "
-      "(post). Heading error: angle between the true and estimated translation directions.");
+      "matched within each class (pre), with class-consistent matches kept after matching "
+      "(post) and, beyond the paper, with every match kept and weighed by its semantics in the "
+      "RANSAC (weighted). Heading error: angle between the true and estimated translation "
+      "directions.");
   ModeErrors head, rrot;
   for (const auto& p : in.relpose.pairs) {
     if (!p.eval.estimated) {
