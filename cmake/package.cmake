@@ -16,5 +16,5 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
-    "libopencv-dev, libeigen3-dev, libceres-dev, libtbb-dev, nlohmann-json3-dev, libprotobuf-dev, libyaml-cpp-dev")
+    "libopencv-dev, libeigen3-dev, libceres-dev, libtbb-dev, nlohmann-json3-dev, libprotobuf-dev, libyaml-cpp-dev, libpng-dev, libjpeg62-turbo-dev")
 include(CPack)
