@@ -62,11 +62,14 @@ double movableShare(const Scored& s) {
 bool uniformTrust(const WeightedCorrespondences& w) {
   const bool any_movable =
       std::any_of(w.movable.begin(), w.movable.end(), [](char c) { return c; });
-  return !any_movable && std::adjacent_find(w.weights.begin(), w.weights.end(),
-                                            std::not_equal_to<>()) == w.weights.end();
+  return !any_movable && equalWeights(w.weights);
 }
 
 }  // namespace
+
+bool equalWeights(const std::vector<double>& weights) {
+  return std::adjacent_find(weights.begin(), weights.end(), std::not_equal_to<>()) == weights.end();
+}
 
 std::vector<size_t> trustOrder(const std::vector<double>& weights) {
   std::vector<size_t> order(weights.size());

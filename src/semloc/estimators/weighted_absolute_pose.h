@@ -58,6 +58,9 @@ WeightedPoseResult estimateAbsolutePoseWeighted(const std::vector<Eigen::Vector2
 // correspondences (n = m..N; entries below m are 0). Exposed for its test.
 std::vector<int> prosacSchedule(int n_points, int sample_size, int total_samples);
 
+// Every weight the same (then ordered sampling and the weighted score change nothing).
+bool equalWeights(const std::vector<double>& weights);
+
 // Correspondence indexes from the most trusted (largest weight) to the least; stable.
 std::vector<size_t> trustOrder(const std::vector<double>& weights);
 

@@ -89,10 +89,6 @@ std::vector<char> inlierMask(const Eigen::Matrix3d& E, const std::vector<Eigen::
   return inl;
 }
 
-bool uniform(const std::vector<double>& w) {
-  return std::adjacent_find(w.begin(), w.end(), std::not_equal_to<>()) == w.end();
-}
-
 // The ordered-sampling loop: the best-scored essential matrix (inliers 0 when none).
 Hypothesis weightedRansac(const std::vector<Eigen::Vector2d>& x0,
                           const std::vector<Eigen::Vector2d>& x1,
@@ -137,7 +133,7 @@ RelativePoseResult estimateRelativePoseWeighted(const std::vector<Eigen::Vector2
   require(mean_focal > 0, "relative pose: focal length must be > 0");
   for (const double w : weights)
     require(w > 0 && std::isfinite(w), "weighted relative pose: every weight must be > 0");
-  if (uniform(weights)) return estimateRelativePose(x0, x1, mean_focal, options);
+  if (equalWeights(weights)) return estimateRelativePose(x0, x1, mean_focal, options);
   RelativePoseResult none;
   none.inliers.assign(x0.size(), 0);
   if (static_cast<int>(x0.size()) < options.min_matches) return none;
