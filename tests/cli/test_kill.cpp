@@ -216,17 +216,24 @@ void killAndRerun(const std::string& args, const fs::path& out, int kills, uint6
     if (k % 2 == 1) {  // half the kills overwrite a full output
       ASSERT_EQ(runToEnd(args).first, 0);
     }
-    const double d = delay(rng);
-    const bool was_killed = runAndKill(args, d);
+    // When the command finished before its kill (it ran faster than when it was timed, as on a
+    // machine whose load has just dropped), the delay is halved and the kill tried again: what
+    // the finished run left is checked all the same. (A fixed window let all three synth kills
+    // land after the end once.)
+    double d = delay(rng);
+    bool was_killed = false;
+    for (int attempt = 0; attempt < 4 && !was_killed; ++attempt, d /= 2) {
+      was_killed = runAndKill(args, d);
+      const FolderCheck c = checkFolder(fs::is_directory(out) ? out : out.parent_path());
+      SCOPED_TRACE(args + " killed after " + std::to_string(d) + " s");
+      EXPECT_TRUE(c.broken.empty()) << c.broken.front();
+      // A kill may land after the marker is written and before the process exits: a folder with
+      // its marker must then be complete, which the check above has just verified. (Expecting
+      // no marker after every kill made the test fail under load.)
+    }
     killed += was_killed;
-    const FolderCheck c = checkFolder(fs::is_directory(out) ? out : out.parent_path());
-    SCOPED_TRACE(args + " killed after " + std::to_string(d) + " s");
-    EXPECT_TRUE(c.broken.empty()) << c.broken.front();
-    // A kill may land after the marker is written and before the process exits: a folder with
-    // its marker must then be complete, which the check above has just verified. (Expecting no
-    // marker after every kill made the test fail under load.)
   }
-  EXPECT_GE(killed, kills / 2) << "most kills should land before the command ends";
+  EXPECT_GE(killed, kills - 1) << "the kills should land before the command ends";
   ASSERT_EQ(runToEnd(args).first, 0) << "rerun after the kills: " << args;
   const FolderCheck c = checkFolder(fs::is_directory(out) ? out : out.parent_path());
   EXPECT_TRUE(c.broken.empty()) << c.broken.front();
