@@ -9,8 +9,14 @@ namespace semloc {
 namespace {
 
 Rigid3 perturb(const Rigid3& T, double sigma_m, double sigma_rad, SplitMix64& rng) {
-  const Eigen::Vector3d dt(rng.normal(), rng.normal(), rng.normal());
-  const Eigen::Vector3d dr(rng.normal(), rng.normal(), rng.normal());
+  // Three draws, last first: the order g++ gave the former Vector3d(normal(), normal(),
+  // normal()), whose argument order C++ leaves unspecified (clang's differs).
+  const auto draw3 = [&rng] {
+    const double z = rng.normal(), y = rng.normal();
+    return Eigen::Vector3d(rng.normal(), y, z);
+  };
+  const Eigen::Vector3d dt = draw3();
+  const Eigen::Vector3d dr = draw3();
   Rigid3 out = T;
   out.translation() += sigma_m * dt;
   const Eigen::Vector3d w = sigma_rad * dr;

@@ -130,11 +130,12 @@ class RackChanger {
     } else {  // new content: other crops of the real images, new labels
       t_.realPatch(rng_, inner.width, inner.height).copyTo(img(inner));
       const int labels = uniformInt(rng_, 0, 2);
-      for (int l = 0; l < labels; ++l)
-        t_.drawLabel(rng_, img,
-                     cv::Point(uniformInt(rng_, 8, std::max(9, img.cols - 140)),
-                               uniformInt(rng_, 8, std::max(9, img.rows - 40))),
-                     uniformInt(rng_, 9, 16));
+      for (int l = 0; l < labels; ++l) {
+        const int text = uniformInt(rng_, 9, 16);  // last argument first
+        const int y = uniformInt(rng_, 8, std::max(9, img.rows - 40));
+        const int x = uniformInt(rng_, 8, std::max(9, img.cols - 140));
+        t_.drawLabel(rng_, img, cv::Point(x, y), text);
+      }
     }
     cv::rectangle(img, cv::Rect(0, 0, img.cols, img.rows), cv::Scalar(35), 3, cv::LINE_AA);
     overlay(p, index, r.kind, swap ? "drawer_swapped" : "redrawn", r.rect, img);
@@ -145,8 +146,9 @@ class RackChanger {
     const int w = p.tex.cols, h = p.tex.rows;
     if (sz.width >= w - 40 || sz.height >= h - 40) return {};
     for (int attempt = 0; attempt < 12; ++attempt) {
-      const cv::Rect r(uniformInt(rng_, 20, w - 20 - sz.width),
-                       uniformInt(rng_, 20, h - 20 - sz.height), sz.width, sz.height);
+      const int y = uniformInt(rng_, 20, h - 20 - sz.height);  // last argument first
+      const int x = uniformInt(rng_, 20, w - 20 - sz.width);
+      const cv::Rect r(x, y, sz.width, sz.height);
       if (p.free(r)) return r;
     }
     return {};
@@ -171,16 +173,19 @@ class RackChanger {
     cv::Mat img = crop(p, r);
     const int c = chance(rng_, 0.5) ? uniformInt(rng_, 200, 240) : uniformInt(rng_, 30, 70);
     img.setTo(cv::Scalar(c));
-    for (int k = 0; k < 3; ++k) {  // marker writing on the tape
-      const cv::Point a(uniformInt(rng_, 2, img.cols - 3), uniformInt(rng_, 2, img.rows - 3));
-      cv::line(img, a, a + cv::Point(uniformInt(rng_, -10, 10), uniformInt(rng_, -6, 6)),
-               cv::Scalar(c > 128 ? 30 : 220), 1, cv::LINE_AA);
+    for (int k = 0; k < 3; ++k) {                        // marker writing on the tape
+      const int ay = uniformInt(rng_, 2, img.rows - 3);  // last argument first
+      const cv::Point a(uniformInt(rng_, 2, img.cols - 3), ay);
+      const int dy = uniformInt(rng_, -6, 6);
+      const cv::Point d(uniformInt(rng_, -10, 10), dy);
+      cv::line(img, a, a + d, cv::Scalar(c > 128 ? 30 : 220), 1, cv::LINE_AA);
     }
     overlay(p, -1, "new", "tape_added", r, img);
   }
 
   void addPaper(PanelWork& p) {
-    const cv::Rect r = spot(p, cv::Size(uniformInt(rng_, 90, 110), uniformInt(rng_, 120, 150)));
+    const int height = uniformInt(rng_, 120, 150);  // last argument first
+    const cv::Rect r = spot(p, cv::Size(uniformInt(rng_, 90, 110), height));
     if (r.empty()) return;
     cv::Mat img(r.size(), CV_8U, cv::Scalar(uniformInt(rng_, 215, 245)));
     for (int y = 10; y < img.rows - 8; y += uniformInt(rng_, 7, 11)) {  // lines of text

@@ -143,41 +143,44 @@ SceneObject ObjectFactory::make(SynthRng& rng, const std::string& kind) {
     o.footprint_half = {len / 2, 0.02};
   } else if (kind == "vent") {
     const int side = w_.addTexture(t_.plain(rng, 32, 32, 150, 2));
-    const Eigen::Vector3d half(uniform(rng, 0.16, 0.3), uniform(rng, 0.1, 0.19), 0.015);
+    const double hy = uniform(rng, 0.1, 0.19);  // last argument first
+    const Eigen::Vector3d half(uniform(rng, 0.16, 0.3), hy, 0.015);
     o.parts.push_back(
         box(half, w_.addTexture(t_.vent(rng, texW(2 * half.x()), texW(2 * half.y()))), side));
     o.footprint_half = half.head<2>();
   } else if (kind == "light") {
-    BoxPart p = box({0.3, 0.075, 0.015}, w_.addTexture(t_.lightPanel(rng)),
-                    w_.addTexture(t_.plain(rng, 32, 8, 170, 2)));
+    const int side = w_.addTexture(t_.plain(rng, 32, 8, 170, 2));  // last argument first
+    BoxPart p = box({0.3, 0.075, 0.015}, w_.addTexture(t_.lightPanel(rng)), side);
     p.emissive = true;
     o.parts.push_back(p);
     o.footprint_half = {0.3, 0.075};
   } else if (kind == "hatch") {
-    o.parts.push_back(box({0.5, 0.5, 0.04}, w_.addTexture(t_.hatch(rng)),
-                          w_.addTexture(t_.plain(rng, 64, 16, 140, 2))));
+    const int side = w_.addTexture(t_.plain(rng, 64, 16, 140, 2));  // last argument first
+    o.parts.push_back(box({0.5, 0.5, 0.04}, w_.addTexture(t_.hatch(rng)), side));
     o.footprint_half = {0.5, 0.5};
   } else if (kind == "dock") {
-    o.parts.push_back(box({0.25, 0.175, 0.1}, w_.addTexture(t_.dock(rng)),
-                          w_.addTexture(t_.plain(rng, 64, 32, 160, 3))));
+    const int side = w_.addTexture(t_.plain(rng, 64, 32, 160, 3));  // last argument first
+    o.parts.push_back(box({0.25, 0.175, 0.1}, w_.addTexture(t_.dock(rng)), side));
     o.footprint_half = {0.25, 0.175};
   } else if (kind == "sign") {
-    o.parts.push_back(box({0.125, 0.06, 0.002}, w_.addTexture(t_.sign(rng)),
-                          w_.addTexture(t_.plain(rng, 8, 8, 200, 1))));
+    const int side = w_.addTexture(t_.plain(rng, 8, 8, 200, 1));  // last argument first
+    o.parts.push_back(box({0.125, 0.06, 0.002}, w_.addTexture(t_.sign(rng)), side));
     o.footprint_half = {0.125, 0.06};
   } else if (kind == "cargo_bag") {
-    const Eigen::Vector3d half(uniform(rng, 0.22, 0.3), uniform(rng, 0.15, 0.2),
-                               uniform(rng, 0.1, 0.14));
-    o.parts.push_back(box(half,
-                          w_.addTexture(t_.cargoBag(rng, texW(2 * half.x()), texW(2 * half.y()))),
-                          w_.addTexture(t_.fabric(rng, 160, 160, uniformInt(rng, 170, 210)))));
+    const double hz = uniform(rng, 0.1, 0.14);  // last argument first
+    const double hy = uniform(rng, 0.15, 0.2);
+    const Eigen::Vector3d half(uniform(rng, 0.22, 0.3), hy, hz);
+    const int side = w_.addTexture(t_.fabric(rng, 160, 160, uniformInt(rng, 170, 210)));
+    o.parts.push_back(
+        box(half, w_.addTexture(t_.cargoBag(rng, texW(2 * half.x()), texW(2 * half.y()))), side));
     o.footprint_half = half.head<2>();
   } else if (kind == "stowage") {
-    const Eigen::Vector3d half(uniform(rng, 0.2, 0.35), uniform(rng, 0.15, 0.25),
-                               uniform(rng, 0.1, 0.18));
-    o.parts.push_back(box(half,
-                          w_.addTexture(t_.stowage(rng, texW(2 * half.x()), texW(2 * half.y()))),
-                          w_.addTexture(t_.fabric(rng, 160, 160, uniformInt(rng, 140, 190)))));
+    const double hz = uniform(rng, 0.1, 0.18);  // last argument first
+    const double hy = uniform(rng, 0.15, 0.25);
+    const Eigen::Vector3d half(uniform(rng, 0.2, 0.35), hy, hz);
+    const int side = w_.addTexture(t_.fabric(rng, 160, 160, uniformInt(rng, 140, 190)));
+    o.parts.push_back(
+        box(half, w_.addTexture(t_.stowage(rng, texW(2 * half.x()), texW(2 * half.y()))), side));
     o.footprint_half = half.head<2>();
   } else if (kind == "laptop") {
     const int side = w_.addTexture(t_.plain(rng, 32, 32, 50, 2));
@@ -330,24 +333,25 @@ SynthWorld buildSynthWorld(uint64_t seed, const TextureFactory& textures) {
     for (int i = 0; i < 8; ++i)
       add("handrail", wall, uniform(rng, 0.6, L - 0.6), i % 2 ? 0.22 : f.height - 0.22, 0.3);
   }
+  // An object at a random place on a wall: (along, height) drawn height first (last argument
+  // first).
+  auto addAt = [&](const std::string& kind, int wall, double u0, double u1, double h0, double h1,
+                   double clearance) {
+    const double height = uniform(rng, h0, h1);
+    add(kind, wall, uniform(rng, u0, u1), height, clearance);
+  };
   for (int i = 0; i < 30; ++i)
-    add("vent", std::array<int, 3>{0, 1, 3}[i % 3], uniform(rng, 0.5, L - 0.5),
-        uniform(rng, 0.4, 1.7), 0.4);
-  for (int i = 0; i < 40; ++i)
-    add("sign", i % 4, uniform(rng, 0.4, L - 0.4), uniform(rng, 0.3, 1.8), 0.4);
+    addAt("vent", std::array<int, 3>{0, 1, 3}[i % 3], 0.5, L - 0.5, 0.4, 1.7, 0.4);
+  for (int i = 0; i < 40; ++i) addAt("sign", i % 4, 0.4, L - 0.4, 0.3, 1.8, 0.4);
   add("sign", 4, 0.35, 0.35, 0.1);
   add("sign", 5, 1.75, 0.35, 0.1);
   // Movable objects and clutter.
   add("flag", 0, 6.6, 0.75, 0.1);
   for (int i = 0; i < 9; ++i)
-    add("cargo_bag", std::array<int, 4>{0, 1, 3, 2}[i % 4], uniform(rng, 0.7, L - 0.7),
-        uniform(rng, 0.5, 1.6), 0.5);
-  for (int i = 0; i < 3; ++i)
-    add("laptop", i % 2, uniform(rng, 1.0, L - 1.0), uniform(rng, 0.6, 1.4), 0.5);
-  for (int i = 0; i < 5; ++i)
-    add("stowage", (i + 1) % 4, uniform(rng, 0.7, L - 0.7), uniform(rng, 0.5, 1.6), 0.5);
-  for (int i = 0; i < 8; ++i)
-    add("cable", i % 4, uniform(rng, 1.5, L - 1.5), uniform(rng, 0.3, 1.8), 0.2);
+    addAt("cargo_bag", std::array<int, 4>{0, 1, 3, 2}[i % 4], 0.7, L - 0.7, 0.5, 1.6, 0.5);
+  for (int i = 0; i < 3; ++i) addAt("laptop", i % 2, 1.0, L - 1.0, 0.6, 1.4, 0.5);
+  for (int i = 0; i < 5; ++i) addAt("stowage", (i + 1) % 4, 0.7, L - 0.7, 0.5, 1.6, 0.5);
+  for (int i = 0; i < 8; ++i) addAt("cable", i % 4, 1.5, L - 1.5, 0.3, 1.8, 0.2);
   return w;
 }
 

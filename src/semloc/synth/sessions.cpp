@@ -16,9 +16,9 @@ Lighting sessionLighting(SynthRng& rng, const SceneState& state, ChangeLevel lev
                         : level == ChangeLevel::kLight ? 0.12
                                                        : 0.06;
   l.gain = 1.0 + uniform(rng, -spread, spread);
-  l.gradient =
-      Eigen::Vector3d(uniform(rng, -1, 1) * spread * 0.12, uniform(rng, -1, 1) * spread * 0.1,
-                      uniform(rng, -1, 1) * spread * 0.1);
+  const double gz = uniform(rng, -1, 1) * spread * 0.1;  // last argument first
+  const double gy = uniform(rng, -1, 1) * spread * 0.1;
+  l.gradient = Eigen::Vector3d(uniform(rng, -1, 1) * spread * 0.12, gy, gz);
   l.ambient = 0.42 * (1.0 + uniform(rng, -spread, spread) * 0.5);
   if (level != ChangeLevel::kNone) {
     std::vector<int> lights;

@@ -87,19 +87,25 @@ cv::Mat TextureFactory::proceduralPatch(SynthRng& rng, int w, int h) const {
   const int n = std::max(4, w * h / 4000);
   for (int i = 0; i < n; ++i) {
     const int kind = uniformInt(rng, 0, 3);
-    const cv::Point p(uniformInt(rng, 0, w - 1), uniformInt(rng, 0, h - 1));
+    const int py = uniformInt(rng, 0, h - 1);  // last argument first, here and below
+    const cv::Point p(uniformInt(rng, 0, w - 1), py);
     const int c = uniformInt(rng, 20, 235);
     if (kind == 0) {
-      cv::rectangle(out, p, p + cv::Point(uniformInt(rng, 6, 60), uniformInt(rng, 6, 40)),
-                    cv::Scalar(c), chance(rng, 0.5) ? cv::FILLED : 2, cv::LINE_AA);
+      const int thickness = chance(rng, 0.5) ? cv::FILLED : 2;
+      const int dy = uniformInt(rng, 6, 40);
+      const cv::Point d(uniformInt(rng, 6, 60), dy);
+      cv::rectangle(out, p, p + d, cv::Scalar(c), thickness, cv::LINE_AA);
     } else if (kind == 1) {
       cv::circle(out, p, uniformInt(rng, 3, 14), cv::Scalar(c), cv::FILLED, cv::LINE_AA);
     } else if (kind == 2) {
-      cv::line(out, p, p + cv::Point(uniformInt(rng, -80, 80), uniformInt(rng, -80, 80)),
-               cv::Scalar(c), uniformInt(rng, 1, 4), cv::LINE_AA);
+      const int thickness = uniformInt(rng, 1, 4);
+      const int dy = uniformInt(rng, -80, 80);
+      const cv::Point d(uniformInt(rng, -80, 80), dy);
+      cv::line(out, p, p + d, cv::Scalar(c), thickness, cv::LINE_AA);
     } else {
-      cv::putText(out, randomLabelText(rng), p, cv::FONT_HERSHEY_SIMPLEX, uniform(rng, 0.3, 0.7),
-                  cv::Scalar(c), 1, cv::LINE_AA);
+      const double scale = uniform(rng, 0.3, 0.7);
+      cv::putText(out, randomLabelText(rng), p, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(c), 1,
+                  cv::LINE_AA);
     }
   }
   return out;
@@ -274,11 +280,10 @@ cv::Mat TextureFactory::rackPanel(SynthRng& rng, int w, int h,
         const int labels = uniformInt(rng, 0, 2);
         for (int l = 0; l < labels; ++l) {
           const cv::Mat before = img.clone();
-          const cv::Rect r =
-              drawLabel(rng, img,
-                        cv::Point(cell.x + uniformInt(rng, 10, std::max(11, cell.width - 140)),
-                                  cell.y + uniformInt(rng, 10, std::max(11, cell.height - 40))),
-                        uniformInt(rng, 9, 16));
+          const int text = uniformInt(rng, 9, 16);  // last argument first
+          const int ly = cell.y + uniformInt(rng, 10, std::max(11, cell.height - 40));
+          const int lx = cell.x + uniformInt(rng, 10, std::max(11, cell.width - 140));
+          const cv::Rect r = drawLabel(rng, img, cv::Point(lx, ly), text);
           reg.push_back({"label", r, before(r).clone()});
         }
         if (chance(rng, 0.08)) {
@@ -332,19 +337,22 @@ cv::Mat TextureFactory::handrail(SynthRng& rng) const {
   const int bands = uniformInt(rng, 1, 2);
   for (int k = 0; k < bands; ++k) {
     const int x = uniformInt(rng, 6, 240);
-    cv::rectangle(
-        img, cv::Rect(x, 0, uniformInt(rng, 4, 16), 16),
-        cv::Scalar(chance(rng, 0.5) ? uniformInt(rng, 30, 80) : uniformInt(rng, 200, 245)),
-        cv::FILLED);
+    const int grey = chance(rng, 0.5) ? uniformInt(rng, 30, 80) : uniformInt(rng, 200, 245);
+    cv::rectangle(img, cv::Rect(x, 0, uniformInt(rng, 4, 16), 16), cv::Scalar(grey),
+                  cv::FILLED);  // grey first: last argument first
   }
-  if (chance(rng, 0.4))  // tape wrap
-    cv::rectangle(img, cv::Rect(uniformInt(rng, 20, 200), 0, uniformInt(rng, 18, 50), 16),
-                  cv::Scalar(uniformInt(rng, 200, 240)), cv::FILLED);
+  if (chance(rng, 0.4)) {                        // tape wrap
+    const int grey = uniformInt(rng, 200, 240);  // last argument first
+    const int width = uniformInt(rng, 18, 50);
+    cv::rectangle(img, cv::Rect(uniformInt(rng, 20, 200), 0, width, 16), cv::Scalar(grey),
+                  cv::FILLED);
+  }
   if (chance(rng, 0.5)) {
     std::string t(1, static_cast<char>('A' + uniformInt(rng, 0, 25)));
     t += std::to_string(uniformInt(rng, 10, 999));
+    const int grey = uniformInt(rng, 60, 90);  // last argument first
     cv::putText(img, t, cv::Point(uniformInt(rng, 10, 190), 12), cv::FONT_HERSHEY_PLAIN, 0.8,
-                cv::Scalar(uniformInt(rng, 60, 90)), 1, cv::LINE_AA);
+                cv::Scalar(grey), 1, cv::LINE_AA);
   }
   addGrime(rng, img, 8);
   return img;
@@ -375,9 +383,11 @@ cv::Mat TextureFactory::vent(SynthRng& rng, int w, int h) const {
   }
   cv::rectangle(img, g, cv::Scalar(uniformInt(rng, 60, 100)), 2, cv::LINE_AA);
   drawScrews(rng, img, std::max(4, fw / 2), 3);
-  if (grille.y > fw || chance(rng, 0.5))
+  if (grille.y > fw || chance(rng, 0.5)) {
+    const int text = uniformInt(rng, 8, 11);  // last argument first
     drawLabel(rng, img, cv::Point(uniformInt(rng, fw + 4, std::max(fw + 5, w / 2)), fw / 2 + 2),
-              uniformInt(rng, 8, 11));
+              text);
+  }
   addGrime(rng, img, uniform(rng, 4, 14));
   return img;
 }
@@ -502,9 +512,11 @@ cv::Mat TextureFactory::cargoBag(SynthRng& rng, int w, int h) const {
     cv::rectangle(img, cv::Rect(x, bc.y + 5, bw, bc.height - 10), cv::Scalar(15), cv::FILLED);
     x += bw + uniformInt(rng, 1, 4);
   }
-  for (int l = 0; l < 4; ++l)
-    drawLabel(rng, img, cv::Point(uniformInt(rng, 10, w - 150), uniformInt(rng, h / 2, h - 40)),
-              uniformInt(rng, 8, 13));
+  for (int l = 0; l < 4; ++l) {
+    const int text = uniformInt(rng, 8, 13);  // last argument first
+    const int y = uniformInt(rng, h / 2, h - 40);
+    drawLabel(rng, img, cv::Point(uniformInt(rng, 10, w - 150), y), text);
+  }
   drawRivets(rng, img, cv::Rect(0, 0, w, h));
   return img;
 }
@@ -522,8 +534,10 @@ cv::Mat TextureFactory::laptopScreen(SynthRng& rng) const {
   cv::Mat img(110, 170, CV_8U, cv::Scalar(25));
   cv::rectangle(img, cv::Rect(0, 0, 170, 110), cv::Scalar(70), 5);
   for (int wdw = 0; wdw < 3; ++wdw) {
-    const cv::Rect r(uniformInt(rng, 8, 80), uniformInt(rng, 8, 50), uniformInt(rng, 40, 80),
-                     uniformInt(rng, 30, 50));
+    const int rh = uniformInt(rng, 30, 50);  // last argument first
+    const int rw = uniformInt(rng, 40, 80);
+    const int ry = uniformInt(rng, 8, 50);
+    const cv::Rect r(uniformInt(rng, 8, 80), ry, rw, rh);
     const cv::Rect rr = r & cv::Rect(6, 6, 158, 98);
     img(rr).setTo(cv::Scalar(uniformInt(rng, 120, 220)));
     for (int y = rr.y + 8; y < rr.br().y - 3; y += 6)

@@ -18,6 +18,11 @@ struct PanelRegion {
 };
 
 // Small helpers on a seeded generator (every random choice of the generator goes through one).
+// At most one draw per call's arguments: C++ leaves the order in which a call's arguments are
+// evaluated unspecified, so two draws in one call made g++ and clang render different scenes.
+// Where a call once held several draws they are made before it, last argument first (the order
+// g++ used), which keeps every dataset made before byte-identical; "last argument first" marks
+// those places.
 using SynthRng = std::mt19937_64;
 double uniform(SynthRng& rng, double a, double b);
 int uniformInt(SynthRng& rng, int a, int b);  // inclusive
