@@ -1,6 +1,8 @@
 // Ground-truth boxes, change semantics, determinism, the dataset layout and its reader.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -264,6 +266,32 @@ TEST(SynthDataset, SameSeedSameFilesDifferentSeedDifferentScene) {
   const std::string img =
       "td_roll/gray/" + std::to_string(SynthGenerator(o).timestamp(1, 0)) + ".png";
   EXPECT_NE(slurp(tmp / "a" / img), slurp(tmp / "c" / img));
+}
+
+// The files of a tiny dataset, hashed (FNV-1a over each file's relative path and bytes, in path
+// order) against the value recorded with g++ at generator version 2. The sanitizer builds use
+// clang, which once drew the random numbers of a call's arguments in another order and rendered
+// another scene from the same seed (issue 19): the output must not depend on the compiler. An
+// intended change of the generator bumps kSynthGeneratorVersion and records the new value here.
+TEST(SynthDataset, FilesDoNotDependOnTheCompiler) {
+  test::TempDir tmp;
+  SynthOptions o = smallSynthOptions({"td_roll"}, 1, 2);
+  generateSynthDataset(o, tmp / "d");
+  std::vector<fs::path> files;
+  for (const auto& e : fs::recursive_directory_iterator(tmp / "d"))
+    if (e.is_regular_file()) files.push_back(fs::relative(e.path(), tmp / "d"));
+  std::sort(files.begin(), files.end());
+  uint64_t h = 0xcbf29ce484222325ull;
+  const auto add = [&h](const std::string& bytes) {
+    for (const unsigned char c : bytes) h = (h ^ c) * 0x100000001b3ull;
+  };
+  for (const auto& f : files) {
+    add(f.generic_string());
+    add(slurp(tmp / "d" / f));
+  }
+  EXPECT_GT(files.size(), 10u);
+  EXPECT_EQ(kSynthGeneratorVersion, 2);
+  EXPECT_EQ(h, 0x1f0ab4eac41eb5f2ull) << std::hex << "dataset hash 0x" << h;
 }
 
 class SynthWritten : public ::testing::Test {
