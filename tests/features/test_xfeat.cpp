@@ -174,6 +174,39 @@ TEST(XFeatReal, MasksSelectKeypointsAfterOrBeforeTheNetwork) {
   EXPECT_FALSE(sameFeatures(after, before));
 }
 
+// extractEach: one forward pass for several masks (without masked_input), the same features as
+// one extract() per mask; with masked_input, one pass per mask, also the same.
+TEST(XFeatReal, ExtractEachEqualsOneExtractPerMask) {
+  SEMLOC_REQUIRE_SHARED();
+  SEMLOC_REQUIRE_XFEAT();
+  const cv::Mat gray = loadGray(test::issReal("m0004000.jpg"));
+  cv::Mat left(gray.size(), CV_8UC1, cv::Scalar(0)), box = left.clone();
+  left(cv::Rect(0, 0, gray.cols / 2, gray.rows)).setTo(255);
+  box(cv::Rect(200, 150, 250, 200)).setTo(255);
+  const std::vector<cv::Mat> masks = {cv::Mat(), left, box};
+  for (const bool masked_input : {false, true}) {
+    SCOPED_TRACE(masked_input ? "masked_input" : "mask after the network");
+    ExtractorOptions o = xfeatOptions();
+    o.masked_input = masked_input;
+    const XFeatExtractor ex(o);
+    const std::vector<Features> each = ex.extractEach(gray, masks);
+    ASSERT_EQ(each.size(), masks.size());
+    for (size_t i = 0; i < masks.size(); ++i) {
+      EXPECT_GT(each[i].size(), 100u) << "mask " << i;
+      EXPECT_TRUE(sameFeatures(each[i], ex.extract(gray, masks[i]))) << "mask " << i;
+    }
+    EXPECT_FALSE(sameFeatures(each[1], each[2]));
+  }
+  // The default (another extractor): extract() mask by mask.
+  ExtractorOptions so;
+  so.name = "surf";
+  const SurfExtractor surf(so);
+  const std::vector<Features> each = surf.extractEach(gray, masks);
+  ASSERT_EQ(each.size(), masks.size());
+  for (size_t i = 0; i < masks.size(); ++i)
+    EXPECT_TRUE(sameFeatures(each[i], surf.extract(gray, masks[i]))) << "mask " << i;
+}
+
 TEST(XFeatModel, BadModelsGiveOneClearError) {
   SEMLOC_REQUIRE_XFEAT();
   const test::TempDir dir;

@@ -185,6 +185,41 @@ TEST(RelposeExperiment, LearnedRowsUseTheSamePairs) {
   EXPECT_EQ(t.cells[4][5].value, b->mean_matches);
 }
 
+// The modes of a pair share the whole-image matches (TwoViewPairCache): post and weighted
+// after baseline give what they give alone, where each makes its own.
+TEST(RelposeExperiment, ModesThatShareTheirMatchesGiveWhatTheyGiveAlone) {
+  auto runModes = [](std::vector<TwoViewMode> modes) {
+    RelposeExperimentOptions o;
+    o.threads = 1;
+    o.modes = std::move(modes);
+    return runRelposeExperiment(fixture().map, fixture().dir / "data", o);
+  };
+  const RelposeExperiment together =
+      runModes({TwoViewMode::kBaseline, TwoViewMode::kPost, TwoViewMode::kWeighted});
+  for (const TwoViewMode mode : {TwoViewMode::kPost, TwoViewMode::kWeighted}) {
+    const RelposeExperiment alone = runModes({mode});
+    ASSERT_EQ(alone.pairs.size(), static_cast<size_t>(kQueryFrames));
+    for (const auto& a : alone.pairs) {
+      SCOPED_TRACE(a.query + " " + a.mode);
+      const auto t = std::find_if(together.pairs.begin(), together.pairs.end(),
+                                  [&](auto& p) { return p.query == a.query && p.mode == a.mode; });
+      ASSERT_NE(t, together.pairs.end());
+      EXPECT_EQ(t->map_frame, a.map_frame);
+      EXPECT_EQ(t->matches, a.matches);
+      EXPECT_EQ(t->inliers, a.inliers);
+      EXPECT_EQ(t->eval.estimated, a.eval.estimated);
+      EXPECT_EQ(t->eval.num_correct, a.eval.num_correct);
+      if (a.eval.estimated) {
+        EXPECT_EQ(t->eval.rotation_deg, a.eval.rotation_deg);
+      }
+      EXPECT_GT(t->ms_matching, 0);  // the shared matching's time, reported by each mode
+    }
+  }
+  const RelposeModeStats* post = together.find("all", "post");
+  ASSERT_NE(post, nullptr);
+  EXPECT_GT(post->mean_matches, 0);
+}
+
 // Writes semloc's own baseline features and matches of the experiment's pairs as hloc's files
 // (names relative to the dataset folder, as in hloc_pairs.txt).
 void writeOwnMatchesAsHloc(const RelposeExperiment& ex, const fs::path& features,

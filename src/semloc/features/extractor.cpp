@@ -107,6 +107,14 @@ ExtractorOptions ExtractorOptions::fromJson(const nlohmann::json& j) {
 
 std::vector<std::string> extractorNames() { return {"sift", "orb", "akaze", "surf", "xfeat"}; }
 
+std::vector<Features> FeatureExtractor::extractEach(const cv::Mat& gray,
+                                                    const std::vector<cv::Mat>& masks) const {
+  std::vector<Features> out;
+  out.reserve(masks.size());
+  for (const auto& mask : masks) out.push_back(extract(gray, mask));
+  return out;
+}
+
 std::unique_ptr<FeatureExtractor> createExtractor(const ExtractorOptions& options) {
   options.Check();
   if (options.name == "surf") return std::make_unique<SurfExtractor>(options);

@@ -65,6 +65,11 @@ class FeatureExtractor {
   // Detects keypoints inside `mask` (CV_8U, non-zero = allowed; empty = whole image) of an
   // 8-bit grayscale image, and describes them.
   virtual Features extract(const cv::Mat& gray, const cv::Mat& mask = cv::Mat()) const = 0;
+  // extract(gray, masks[i]) for every mask, in their order (an empty mask: the whole image).
+  // An extractor whose work before the mask is applied does not depend on it (a learned one
+  // that selects keypoints after its network) does that work once for all of them.
+  virtual std::vector<Features> extractEach(const cv::Mat& gray,
+                                            const std::vector<cv::Mat>& masks) const;
   virtual const ExtractorOptions& options() const = 0;
 };
 

@@ -243,13 +243,15 @@ TwoViewImage mapFrameImage(const SparseMap& map, const ExperimentData& d, int f,
   return ref;
 }
 
-// One pair in one mode: the two-view pipeline and its evaluation against the true pose.
+// One pair in one mode: the two-view pipeline and its evaluation against the true pose. `cache`:
+// the pair's, shared by its modes.
 void runPairMode(const ExtractorOptions& extractor, const SparseMap& map, const TwoViewImage& query,
                  const TwoViewImage& ref, const Rigid3& T_ref_query, TwoViewOptions o,
-                 const ExternalMatches* external, RelposeExperimentPair& p) {
+                 const ExternalMatches* external, TwoViewPairCache& cache,
+                 RelposeExperimentPair& p) {
   o.extractor = extractor;
   const TwoViewResult r = external ? runTwoViewExternal(query, ref, *external, map.classes, o)
-                                   : runTwoView(query, ref, map.classes, o);
+                                   : runTwoView(query, ref, map.classes, o, &cache);
   p.keypoints_query = static_cast<int>(r.features0.size());
   p.keypoints_map = static_cast<int>(r.features1.size());
   p.matches = static_cast<int>(r.matches.size());
@@ -259,6 +261,25 @@ void runPairMode(const ExtractorOptions& extractor, const SparseMap& map, const 
   p.ms_features = r.ms_features;
   p.ms_matching = r.ms_matching;
   p.ms_pose = r.ms_pose;
+}
+
+// The whole-image features of one image of a pair with the pair extractor `ex`, set as
+// img.unmasked; and, when a mode is pre and its features come from the same network pass
+// (preSharesNetworkPass), pre's too (img.masked), from one call of the extractor.
+void pairFeatures(const FeatureExtractor& ex, const ClassSet& classes,
+                  const RelposeExperimentOptions& options, TwoViewImage& img, Features& whole,
+                  Features& pre) {
+  const bool share = preSharesNetworkPass(ex.options()) &&
+                     std::find(options.modes.begin(), options.modes.end(), TwoViewMode::kPre) !=
+                         options.modes.end();
+  std::vector<cv::Mat> masks = {cv::Mat()};
+  if (share) masks.push_back(preUnionMask(img, classes, options.two_view));
+  std::vector<Features> f = ex.extractEach(img.gray, masks);
+  whole = std::move(f[0]);
+  img.unmasked = &whole;
+  if (!share) return;
+  pre = std::move(f[1]);
+  img.masked = &pre;
 }
 
 // One query frame: retrieval of its best map frame (timed), then every mode on that pair.
@@ -289,13 +310,13 @@ double runQuery(const SparseMap& map, const ExperimentData& d, const QueryJob& j
   query.unmasked = &qfeat;  // extracted for retrieval: baseline and post reuse it
   const ExtractorOptions& extractor =
       options.pair_extractor ? *options.pair_extractor : map.extractor;
-  Features pair_query, pair_ref;  // another extractor: its whole-image features, once per pair
+  // Another extractor: its whole-image features (and pre's, where they share the network
+  // pass), once per pair.
+  Features pair_query, pair_ref, pre_query, pre_ref;
   if (options.pair_extractor) {
     const auto ex = createExtractor(extractor);
-    pair_query = ex->extract(query.gray, cv::Mat());
-    pair_ref = ex->extract(ref.gray, cv::Mat());
-    query.unmasked = &pair_query;
-    ref.unmasked = &pair_ref;
+    pairFeatures(*ex, map.classes, options, query, pair_query, pre_query);
+    pairFeatures(*ex, map.classes, options, ref, pair_ref, pre_ref);
   }
   const SequenceFrame& sf = d.survey.frames[d.survey_of_frame.at(static_cast<size_t>(f))];
   const Rigid3 T_ref_query = relativePose(*qf.T_world_cam, *sf.T_world_cam);
@@ -303,6 +324,7 @@ double runQuery(const SparseMap& map, const ExperimentData& d, const QueryJob& j
   if (hloc)
     external = hloc->pair(seq.name + "/" + qf.key, std::string(kMapSequenceName) + "/" + sf.key,
                           query.gray.size(), ref.gray.size());
+  TwoViewPairCache cache;
   for (size_t m = 0; m < modes.size(); ++m) {
     RelposeExperimentPair& p = pairs[m];
     p.map_frame = map.frames[f].name;
@@ -311,7 +333,8 @@ double runQuery(const SparseMap& map, const ExperimentData& d, const QueryJob& j
     p.baseline_m = T_ref_query.translation().norm();
     TwoViewOptions o = options.two_view;
     o.mode = options.modes[m];
-    runPairMode(extractor, map, query, ref, T_ref_query, o, external ? &*external : nullptr, p);
+    runPairMode(extractor, map, query, ref, T_ref_query, o, external ? &*external : nullptr, cache,
+                p);
   }
   return ms;
 }

@@ -86,35 +86,58 @@ void twoViewFeatures(const TwoViewImage& img, const FeatureExtractor& extractor,
                                options.pre_passes, options.pre_pass_budget, labels);
     return;
   }
-  const cv::Mat mask =
-      masked ? maskFromDetections(img.detections, img.gray.size(), class_filter) : cv::Mat();
-  features = !masked && img.unmasked ? *img.unmasked : extractor.extract(img.gray, mask);
+  if (const Features* given = masked ? img.masked : img.unmasked)
+    features = *given;
+  else if (masked)
+    features = extractor.extract(img.gray,
+                                 maskFromDetections(img.detections, img.gray.size(), class_filter));
+  else
+    features = extractor.extract(img.gray, cv::Mat());
   labels = labelKeypoints(features.keypoints, img.detections, class_filter);
   if (masked) keepLabelled(features, labels);
 }
 
+// The matches of the whole-image features (baseline, post and weighted start from them), from
+// the pair's cache when an earlier mode made them. `ms`: what making them took.
+std::vector<cv::DMatch> wholeImageMatches(const TwoViewResult& r, const TwoViewOptions& options,
+                                          TwoViewPairCache* cache, double& ms) {
+  if (cache && cache->whole_matches) {
+    ms = cache->ms_whole_matches;
+    return *cache->whole_matches;
+  }
+  const Stopwatch timer;
+  auto matches = matchDescriptors(
+      r.features0.descriptors, laplacianSigns(r.features0.keypoints, options.extractor.name),
+      r.features1.descriptors, laplacianSigns(r.features1.keypoints, options.extractor.name),
+      r.features0.norm, options.matcher);
+  ms = timer.ms();
+  if (cache) {
+    cache->whole_matches = matches;
+    cache->ms_whole_matches = ms;
+  }
+  return matches;
+}
+
 // The mode's matches: plain (baseline), within each class (pre), or class-consistent after
 // matching (post). SURF's Laplacian signs: only same-sign pairs are candidates
-// (MatcherOptions::laplacian_sign).
-std::vector<cv::DMatch> twoViewMatches(const TwoViewResult& r, const LabelSet& class_filter,
-                                       const TwoViewOptions& options) {
-  const auto signs0 = laplacianSigns(r.features0.keypoints, options.extractor.name);
-  const auto signs1 = laplacianSigns(r.features1.keypoints, options.extractor.name);
-  switch (options.mode) {
-    case TwoViewMode::kBaseline:
-    case TwoViewMode::kWeighted:
-      return matchDescriptors(r.features0.descriptors, signs0, r.features1.descriptors, signs1,
-                              r.features0.norm, options.matcher);
-    case TwoViewMode::kPre:
-      return matchWithinClasses(r.features0, r.labels0, r.features1, r.labels1, class_filter,
-                                options.matcher, signs0, signs1);
-    case TwoViewMode::kPost:
-      return filterClassConsistent(
-          matchDescriptors(r.features0.descriptors, signs0, r.features1.descriptors, signs1,
-                           r.features0.norm, options.matcher),
-          r.labels0, r.labels1);
+// (MatcherOptions::laplacian_sign). Sets r.matches and r.ms_matching.
+void twoViewMatches(TwoViewResult& r, const LabelSet& class_filter, const TwoViewOptions& options,
+                    TwoViewPairCache* cache) {
+  const Stopwatch timer;
+  if (options.mode == TwoViewMode::kPre) {
+    r.matches = matchWithinClasses(r.features0, r.labels0, r.features1, r.labels1, class_filter,
+                                   options.matcher,
+                                   laplacianSigns(r.features0.keypoints, options.extractor.name),
+                                   laplacianSigns(r.features1.keypoints, options.extractor.name));
+    r.ms_matching = timer.ms();
+    return;
   }
-  return {};
+  double ms_whole = 0;
+  r.matches = wholeImageMatches(r, options, cache, ms_whole);
+  const Stopwatch filter;
+  if (options.mode == TwoViewMode::kPost)
+    r.matches = filterClassConsistent(r.matches, r.labels0, r.labels1);
+  r.ms_matching = ms_whole + filter.ms();
 }
 
 // weighted: the prior of each match from the semantics of its two keypoints.
@@ -158,8 +181,19 @@ void twoViewPose(const TwoViewImage& a, const TwoViewImage& b, const ClassSet& c
 
 }  // namespace
 
+bool preSharesNetworkPass(const ExtractorOptions& extractor) {
+  return extractor.learned() && !extractor.masked_input;
+}
+
+cv::Mat preUnionMask(const TwoViewImage& img, const ClassSet& classes,
+                     const TwoViewOptions& options) {
+  TwoViewOptions pre = options;
+  pre.mode = TwoViewMode::kPre;
+  return maskFromDetections(img.detections, img.gray.size(), labelFilter(classes, pre));
+}
+
 TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const ClassSet& classes,
-                         const TwoViewOptions& options) {
+                         const TwoViewOptions& options, TwoViewPairCache* cache) {
   options.Check();
   const LabelSet class_filter = labelFilter(classes, options);
   const auto extractor = createExtractor(options.extractor);
@@ -169,8 +203,8 @@ TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const Cla
   twoViewFeatures(a, *extractor, masked, class_filter, options, r.features0, r.labels0);
   twoViewFeatures(b, *extractor, masked, class_filter, options, r.features1, r.labels1);
   r.ms_features = timer.lapMs();
-  r.matches = twoViewMatches(r, class_filter, options);
-  r.ms_matching = timer.lapMs();
+  twoViewMatches(r, class_filter, options, cache);
+  timer.restart();
   twoViewPose(a, b, classes, options, r);
   r.ms_pose = timer.ms();
   return r;

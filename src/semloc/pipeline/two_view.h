@@ -59,6 +59,27 @@ struct TwoViewImage {
   // already has them (a map frame's, a retrieval query's): baseline and post use them instead of
   // extracting again (pre detects inside the mask, so it always extracts). Not owned.
   const Features* unmasked = nullptr;
+  // pre's features of `gray` inside the union of its classes' boxes (preUnionMask), when the
+  // caller already has them: a learned extractor that selects keypoints after its network
+  // (preSharesNetworkPass) gets them from the whole image's forward pass. Not owned.
+  const Features* masked = nullptr;
+};
+
+// True when `pre` with this extractor detects inside the union of the class boxes and its
+// features come from the same network pass as the whole image's (a learned extractor without
+// masked_input), so that a caller can extract both at once (FeatureExtractor::extractEach).
+bool preSharesNetworkPass(const ExtractorOptions& extractor);
+// The mask `pre` detects inside on that path: the union of the boxes of the classes it uses.
+cv::Mat preUnionMask(const TwoViewImage& img, const ClassSet& classes,
+                     const TwoViewOptions& options);
+
+// Work that the modes of one pair share: the matches of the two images' whole-image features,
+// which baseline, post and weighted all start from. Filled by the first of them to run and
+// reused by the others; valid only for calls with the same two images and the same options but
+// the mode. A mode that reuses them reports the milliseconds they took (its own cost alone).
+struct TwoViewPairCache {
+  std::optional<std::vector<cv::DMatch>> whole_matches;
+  double ms_whole_matches = 0;
 };
 
 struct TwoViewResult {
@@ -72,8 +93,9 @@ struct TwoViewResult {
 };
 
 // Masks, features, labels, matching and the five-point relative pose for one pair.
+// cache (optional): shared with the pair's other modes (TwoViewPairCache).
 TwoViewResult runTwoView(const TwoViewImage& a, const TwoViewImage& b, const ClassSet& classes,
-                         const TwoViewOptions& options);
+                         const TwoViewOptions& options, TwoViewPairCache* cache = nullptr);
 
 // Keypoints and matches made by another tool (hloc's SuperPoint+SuperGlue, say) for one pair:
 // keypoints in pixels of the images as given (OpenCV's convention, (0, 0) the centre of the

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "semloc/features/model_path.h"
 #include "semloc/util/error.h"
@@ -61,16 +62,20 @@ void XFeatFeature2D::detectAndCompute(cv::InputArray image, cv::InputArray mask,
   if (descriptors.needed()) desc.copyTo(descriptors);
 }
 
-void XFeatFeature2D::run(const cv::Mat& gray, const cv::Mat& mask,
-                         std::vector<cv::KeyPoint>& keypoints, cv::Mat* descriptors,
-                         bool use_provided, XFeatTimes* times) const {
+namespace {
+
+void checkInput(const cv::Mat& gray, const cv::Mat& mask) {
   require(!gray.empty() && gray.type() == CV_8UC1, "xfeat: expects an 8-bit grayscale image");
   require(mask.empty() || (mask.type() == CV_8UC1 && mask.size() == gray.size()),
           "xfeat: mask must be 8-bit and of the image's size");
+}
+
+}  // namespace
+
+void XFeatFeature2D::decode(const NetworkOutput& out, const NetworkFrame& frame,
+                            std::vector<cv::KeyPoint>& keypoints, cv::Mat* descriptors,
+                            bool use_provided, double* ms_keypoints, double* ms_descriptors) const {
   Stopwatch timer;
-  const NetworkFrame frame = fitToNetwork(gray, mask, options_.masked_input);
-  const NetworkOutput out = model_->run(frame.input, options_.threads);
-  const double ms_network = timer.lapMs();
   std::vector<cv::Point2f> pixels;
   if (use_provided) {
     for (const auto& kp : keypoints)
@@ -86,9 +91,40 @@ void XFeatFeature2D::run(const cv::Mat& gray, const cv::Mat& mask,
                              static_cast<float>(k.pt.y / frame.scale), size, -1.f, k.score, 0, -1);
     }
   }
-  const double ms_keypoints = timer.lapMs();
+  if (ms_keypoints) *ms_keypoints = timer.lapMs();
   if (descriptors) *descriptors = sampleDescriptors(out, pixels);
-  if (times) *times = {ms_network, ms_keypoints, timer.lapMs()};
+  if (ms_descriptors) *ms_descriptors = timer.lapMs();
+}
+
+void XFeatFeature2D::run(const cv::Mat& gray, const cv::Mat& mask,
+                         std::vector<cv::KeyPoint>& keypoints, cv::Mat* descriptors,
+                         bool use_provided, XFeatTimes* times) const {
+  checkInput(gray, mask);
+  Stopwatch timer;
+  const NetworkFrame frame = fitToNetwork(gray, mask, options_.masked_input);
+  const NetworkOutput out = model_->run(frame.input, options_.threads);
+  XFeatTimes t;
+  t.network = timer.lapMs();
+  decode(out, frame, keypoints, descriptors, use_provided, &t.keypoints, &t.descriptors);
+  if (times) *times = t;
+}
+
+void XFeatFeature2D::runEach(const cv::Mat& gray, const std::vector<cv::Mat>& masks,
+                             std::vector<std::vector<cv::KeyPoint>>& keypoints,
+                             std::vector<cv::Mat>& descriptors) const {
+  keypoints.assign(masks.size(), {});
+  descriptors.assign(masks.size(), cv::Mat());
+  for (const auto& mask : masks) checkInput(gray, mask);
+  std::optional<NetworkOutput> shared;  // without masked_input: one pass for every mask
+  for (size_t i = 0; i < masks.size(); ++i) {
+    const NetworkFrame frame = fitToNetwork(gray, masks[i], options_.masked_input);
+    std::optional<NetworkOutput> own;  // masked_input: the network sees this mask's image
+    if (options_.masked_input)
+      own = model_->run(frame.input, options_.threads);
+    else if (!shared)
+      shared = model_->run(frame.input, options_.threads);
+    decode(own ? *own : *shared, frame, keypoints[i], &descriptors[i], false, nullptr, nullptr);
+  }
 }
 
 }  // namespace semloc::xfeat
@@ -118,6 +154,20 @@ Features XFeatExtractor::extract(const cv::Mat& gray, const cv::Mat& mask) const
   Features out;
   out.norm = cv::NORM_L2;
   xfeat_->run(gray, mask, out.keypoints, &out.descriptors, false);
+  return out;
+}
+
+std::vector<Features> XFeatExtractor::extractEach(const cv::Mat& gray,
+                                                  const std::vector<cv::Mat>& masks) const {
+  std::vector<std::vector<cv::KeyPoint>> keypoints;
+  std::vector<cv::Mat> descriptors;
+  xfeat_->runEach(gray, masks, keypoints, descriptors);
+  std::vector<Features> out(masks.size());
+  for (size_t i = 0; i < masks.size(); ++i) {
+    out[i].norm = cv::NORM_L2;
+    out[i].keypoints = std::move(keypoints[i]);
+    out[i].descriptors = descriptors[i];
+  }
   return out;
 }
 

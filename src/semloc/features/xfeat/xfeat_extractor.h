@@ -59,11 +59,23 @@ class XFeatFeature2D : public cv::Feature2D {
   // use_provided: describe `keypoints` as given (no detection).
   void run(const cv::Mat& gray, const cv::Mat& mask, std::vector<cv::KeyPoint>& keypoints,
            cv::Mat* descriptors, bool use_provided, XFeatTimes* times = nullptr) const;
+  // run(gray, masks[i], ...) for every mask (no provided keypoints): without masked_input the
+  // network's input does not depend on the mask, so it runs once and each mask selects its
+  // keypoints from the same output. The same keypoints and descriptors as run() mask by mask.
+  void runEach(const cv::Mat& gray, const std::vector<cv::Mat>& masks,
+               std::vector<std::vector<cv::KeyPoint>>& keypoints,
+               std::vector<cv::Mat>& descriptors) const;
 
   const XFeatOptions& options() const { return options_; }
   const XFeatModel& model() const { return *model_; }
 
  private:
+  // Keypoints (detected in `frame.valid`, or `keypoints` as given) and their descriptors from
+  // one forward pass's output.
+  void decode(const NetworkOutput& out, const NetworkFrame& frame,
+              std::vector<cv::KeyPoint>& keypoints, cv::Mat* descriptors, bool use_provided,
+              double* ms_keypoints, double* ms_descriptors) const;
+
   XFeatOptions options_;
   std::shared_ptr<const XFeatModel> model_;
 };
@@ -79,6 +91,9 @@ class XFeatExtractor : public FeatureExtractor {
  public:
   explicit XFeatExtractor(const ExtractorOptions& options, int threads = 0);
   Features extract(const cv::Mat& gray, const cv::Mat& mask = cv::Mat()) const override;
+  // One forward pass for every mask (without masked_input; with it, one pass per mask).
+  std::vector<Features> extractEach(const cv::Mat& gray,
+                                    const std::vector<cv::Mat>& masks) const override;
   const ExtractorOptions& options() const override { return options_; }
   const xfeat::XFeatFeature2D& xfeat() const { return *xfeat_; }
 
