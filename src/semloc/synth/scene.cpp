@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace semloc {
 
@@ -114,6 +115,18 @@ void ObjectFactory::mount(SceneObject& o, int wall, double u, double v) const {
   o.pose = w_.wallFrame(wall, u, v);
 }
 
+namespace {
+
+// A box's half extents, each uniform in its [lo, hi], drawn z first (last argument first).
+Eigen::Vector3d randomHalf(SynthRng& rng, std::pair<double, double> x, std::pair<double, double> y,
+                           std::pair<double, double> z) {
+  const double hz = uniform(rng, z.first, z.second);
+  const double hy = uniform(rng, y.first, y.second);
+  return {uniform(rng, x.first, x.second), hy, hz};
+}
+
+}  // namespace
+
 SceneObject ObjectFactory::make(SynthRng& rng, const std::string& kind) {
   SceneObject o;
   o.id = w_.next_object_id++;
@@ -167,17 +180,13 @@ SceneObject ObjectFactory::make(SynthRng& rng, const std::string& kind) {
     o.parts.push_back(box({0.125, 0.06, 0.002}, w_.addTexture(t_.sign(rng)), side));
     o.footprint_half = {0.125, 0.06};
   } else if (kind == "cargo_bag") {
-    const double hz = uniform(rng, 0.1, 0.14);  // last argument first
-    const double hy = uniform(rng, 0.15, 0.2);
-    const Eigen::Vector3d half(uniform(rng, 0.22, 0.3), hy, hz);
+    const Eigen::Vector3d half = randomHalf(rng, {0.22, 0.3}, {0.15, 0.2}, {0.1, 0.14});
     const int side = w_.addTexture(t_.fabric(rng, 160, 160, uniformInt(rng, 170, 210)));
     o.parts.push_back(
         box(half, w_.addTexture(t_.cargoBag(rng, texW(2 * half.x()), texW(2 * half.y()))), side));
     o.footprint_half = half.head<2>();
   } else if (kind == "stowage") {
-    const double hz = uniform(rng, 0.1, 0.18);  // last argument first
-    const double hy = uniform(rng, 0.15, 0.25);
-    const Eigen::Vector3d half(uniform(rng, 0.2, 0.35), hy, hz);
+    const Eigen::Vector3d half = randomHalf(rng, {0.2, 0.35}, {0.15, 0.25}, {0.1, 0.18});
     const int side = w_.addTexture(t_.fabric(rng, 160, 160, uniformInt(rng, 140, 190)));
     o.parts.push_back(
         box(half, w_.addTexture(t_.stowage(rng, texW(2 * half.x()), texW(2 * half.y()))), side));
