@@ -197,6 +197,12 @@ void registerEval(CLI::App& app) {
          },
          "--relpose: comma-separated modes (" + joinList(twoViewModeNames(), ", ") + ")")
       ->default_str(joinList(twoViewModeNames(), ","));
+  cmd->add_option_function<std::string>(
+         "--five-point",
+         [&r](const std::string& s) { r.two_view.pose.ransac = fivePointRansacFromName(s); },
+         "--relpose: five-point RANSAC, semloc's own or OpenCV's findEssentialMat")
+      ->check(CLI::IsMember({"semloc", "opencv"}))
+      ->default_str(fivePointRansacName(r.two_view.pose.ransac));
   args->finish_hloc = addHlocOptions(cmd, r.hloc, "--relpose: ");
   cmd->add_flag("--learned", args->learned,
                 "--relpose: also the learned rows, XFeat (top-k) with mutual nearest neighbours "

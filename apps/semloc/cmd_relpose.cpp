@@ -97,8 +97,13 @@ void registerRelpose(CLI::App& app) {
   args->finish_hloc = addHlocOptions(cmd, job.hloc);
   cmd->add_option("--ransac-px", o.pose.threshold_px, "RANSAC threshold in pixels")
       ->capture_default_str();
+  cmd->add_option_function<std::string>(
+         "--five-point", [&o](const std::string& s) { o.pose.ransac = fivePointRansacFromName(s); },
+         "Five-point RANSAC: semloc's own or OpenCV's findEssentialMat")
+      ->check(CLI::IsMember({"semloc", "opencv"}))
+      ->default_str(fivePointRansacName(o.pose.ransac));
   addSeedOption(cmd, {&o.matcher.seed, &o.pose.seed},
-                "Seed of the kd-trees and the rotation-only RANSAC");
+                "Seed of the kd-trees and of the five-point and rotation-only RANSACs");
   cmd->add_flag("--draw", job.draw, "Write a PNG of the matches per pair");
   cmd->add_option("--out", job.out_dir, "Output folder")->capture_default_str();
   cmd->callback([args] {

@@ -136,10 +136,40 @@ TEST(HlocRelpose, PoseRecoveredAndPostDropsTheClassInconsistentMatches) {
   EXPECT_NE(post.matches_source.find("features.h5"), std::string::npos);
   // 43% outliers: RANSAC still finds the pose from all the matches.
   ASSERT_TRUE(b.eval.estimated);
-  EXPECT_LT(b.eval.rotation_deg, 0.2);
+  EXPECT_LT(b.eval.rotation_deg, 1.0);
   EXPECT_LE(b.inliers, kInliers + 3);
   // pre needs semloc's own features.
   EXPECT_THROW(runRelposeJob(scene.job(TwoViewMode::kPre)), OptionError);
+}
+
+// With 1 px at f = 500 and points over two fifths of the image, a sample with one outlier can
+// give an essential matrix that takes 81-83 matches (most true ones within 1 px, and two or three
+// outliers), beating the true model's 80 under plain RANSAC's count (OpenCV's rule, kept as the
+// paper's). So the baseline's pose depends on the samples drawn: over eight seeds it is within
+// about half a degree, and exact for some.
+TEST(HlocRelpose, BaselineOverSeedsIsCloseAndSometimesExact) {
+  SEMLOC_REQUIRE_HDF5();
+  test::TempDir tmp;
+  const HlocScene scene(tmp.path());
+  int exact = 0;
+  for (uint64_t seed = 0; seed < 8; ++seed) {
+    RelposeJob j = scene.job(TwoViewMode::kBaseline);
+    j.options.pose.seed = seed;
+    const RelposePairRecord b = runRelposeJob(j).records.at(0);
+    ASSERT_TRUE(b.eval.estimated) << seed;
+    EXPECT_LT(b.eval.rotation_deg, 1.0) << seed;
+    EXPECT_LT(b.eval.heading_deg, 6.0) << seed;
+    EXPECT_GE(b.inliers, kInliers) << seed;
+    EXPECT_LE(b.inliers, kInliers + 3) << seed;
+    exact += b.eval.rotation_deg < 0.01 && b.eval.heading_deg < 0.05;
+  }
+  EXPECT_GE(exact, 2);
+  // OpenCV's RANSAC (a fixed sequence) happens to draw the exact model here.
+  RelposeJob j = scene.job(TwoViewMode::kBaseline);
+  j.options.pose.ransac = FivePointRansac::kOpenCv;
+  const RelposePairRecord b = runRelposeJob(j).records.at(0);
+  EXPECT_EQ(b.inliers, kInliers);
+  EXPECT_LT(b.eval.rotation_deg, 0.01);
 }
 
 TEST(HlocRelpose, CommandLineAndBadInputs) {

@@ -5,6 +5,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
+#include "semloc/estimators/essential_ransac.h"
 #include "semloc/estimators/rotation_only.h"
 #include "semloc/geometry/pose.h"
 #include "semloc/util/error.h"
@@ -105,6 +106,16 @@ bool refineRelativePose(const std::vector<Eigen::Vector2d>& x0,
   return cost < start;
 }
 
+const char* fivePointRansacName(FivePointRansac r) {
+  return r == FivePointRansac::kOpenCv ? "opencv" : "semloc";
+}
+
+FivePointRansac fivePointRansacFromName(const std::string& name) {
+  if (name == "semloc") return FivePointRansac::kSemloc;
+  if (name == "opencv") return FivePointRansac::kOpenCv;
+  throw OptionError("five-point RANSAC '" + name + "': expected semloc or opencv");
+}
+
 void RelativePoseOptions::Check() const {
   require(threshold_px > 0, "relative pose: threshold must be > 0");
   require(confidence > 0 && confidence < 1, "relative pose: confidence must be in (0, 1)");
@@ -149,6 +160,30 @@ void refineRounds(const std::vector<Eigen::Vector2d>& x0, const std::vector<Eige
   }
 }
 
+// OpenCV's findEssentialMat(RANSAC): false for degenerate input.
+bool openCvEssential(const std::vector<Eigen::Vector2d>& x0, const std::vector<Eigen::Vector2d>& x1,
+                     double thr, const RelativePoseOptions& options, Eigen::Matrix3d& E_best,
+                     std::vector<char>& inliers) {
+  std::vector<cv::Point2d> p0(x0.size()), p1(x1.size());
+  for (size_t i = 0; i < x0.size(); ++i) {
+    p0[i] = {x0[i].x(), x0[i].y()};
+    p1[i] = {x1[i].x(), x1[i].y()};
+  }
+  cv::Mat mask, E;
+  try {
+    E = cv::findEssentialMat(p0, p1, cv::Mat::eye(3, 3, CV_64F), cv::RANSAC, options.confidence,
+                             thr, options.max_iterations, mask);
+  } catch (const cv::Exception&) {
+    return false;  // degenerate input
+  }
+  if (E.empty() || E.rows < 3) return false;
+  // findEssentialMat may stack several solutions; the first is the best-scoring.
+  cv::cv2eigen(E.rowRange(0, 3), E_best);
+  inliers.assign(x0.size(), 0);
+  for (size_t i = 0; i < x0.size(); ++i) inliers[i] = mask.at<uchar>(static_cast<int>(i)) != 0;
+  return true;
+}
+
 }  // namespace
 
 RelativePoseResult estimateRelativePose(const std::vector<Eigen::Vector2d>& x0,
@@ -160,26 +195,19 @@ RelativePoseResult estimateRelativePose(const std::vector<Eigen::Vector2d>& x0,
   RelativePoseResult r;
   r.inliers.assign(x0.size(), 0);
   if (static_cast<int>(x0.size()) < options.min_matches) return r;
-  std::vector<cv::Point2d> p0(x0.size()), p1(x1.size());
-  for (size_t i = 0; i < x0.size(); ++i) {
-    p0[i] = {x0[i].x(), x0[i].y()};
-    p1[i] = {x1[i].x(), x1[i].y()};
+  const double thr = options.threshold_px / mean_focal;
+  if (options.ransac == FivePointRansac::kOpenCv) {
+    Eigen::Matrix3d E;
+    std::vector<char> inliers;
+    if (!openCvEssential(x0, x1, thr, options, E, inliers)) return r;
+    return poseFromEssential(x0, x1, E, inliers, mean_focal, options);
   }
-  cv::Mat mask;
-  cv::Mat E;
-  try {
-    E = cv::findEssentialMat(p0, p1, cv::Mat::eye(3, 3, CV_64F), cv::RANSAC, options.confidence,
-                             options.threshold_px / mean_focal, options.max_iterations, mask);
-  } catch (const cv::Exception&) {
-    return r;  // degenerate input
-  }
-  if (E.empty() || E.rows < 3) return r;
-  // findEssentialMat may stack several solutions; the first is the best-scoring.
-  Eigen::Matrix3d E_best;
-  cv::cv2eigen(E.rowRange(0, 3), E_best);
-  std::vector<char> inliers(x0.size());
-  for (size_t i = 0; i < x0.size(); ++i) inliers[i] = mask.at<uchar>(static_cast<int>(i)) != 0;
-  return poseFromEssential(x0, x1, E_best, inliers, mean_focal, options);
+  const EssentialRansacResult e =
+      ransacEssential(x0, x1, {thr, options.confidence, options.max_iterations, options.seed});
+  if (!e.success) return r;
+  RelativePoseResult out = poseFromEssential(x0, x1, e.E, e.inliers, mean_focal, options);
+  out.ransac_iterations = e.iterations;
+  return out;
 }
 
 RelativePoseResult poseFromEssential(const std::vector<Eigen::Vector2d>& x0,

@@ -2,9 +2,18 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace semloc {
+
+// Which five-point RANSAC estimateRelativePose runs: semloc's own (essential_ransac.h: the
+// Groebner-basis solver, about ten times cheaper per sample than OpenCV's) or OpenCV's
+// findEssentialMat(RANSAC), the peer it is measured against (both plain RANSAC with the same
+// threshold, confidence and iteration bound; their random samples differ).
+enum class FivePointRansac { kSemloc, kOpenCv };
+const char* fivePointRansacName(FivePointRansac r);
+FivePointRansac fivePointRansacFromName(const std::string& name);  // throws OptionError
 
 struct RelativePoseOptions {
   double threshold_px = 1.0;    // RANSAC threshold in pixels (divided by the mean focal length)
@@ -17,7 +26,8 @@ struct RelativePoseOptions {
   // explains at least rotation_only_support of them (t is then zero, rotation_only true).
   double cheirality_min_share = 0.5;
   double rotation_only_support = 0.9;
-  uint64_t seed = 0;  // rotation-only RANSAC
+  uint64_t seed = 0;  // the five-point RANSAC (semloc's) and the rotation-only RANSAC
+  FivePointRansac ransac = FivePointRansac::kSemloc;
 
   void Check() const;
 };
@@ -30,12 +40,14 @@ struct RelativePoseResult {
   Eigen::Matrix3d E = Eigen::Matrix3d::Zero();
   std::vector<char> inliers;  // per correspondence
   int num_inliers = 0;
+  int ransac_iterations = 0;  // samples the five-point RANSAC drew (0: OpenCV's, not reported)
 };
 
-// Five-point essential matrix (Nister) in RANSAC on normalised undistorted coordinates (OpenCV),
-// the cheirality check to pick R, t, then `refine_rounds` rounds of Levenberg-Marquardt on the
-// Sampson error of the inliers followed by re-scoring. x0[i] <-> x1[i]. Deterministic (OpenCV's
-// RANSAC has a fixed seed).
+// Five-point essential matrix (Nister) in RANSAC on normalised undistorted coordinates
+// (options.ransac: semloc's own, seeded by options.seed, or OpenCV's), the cheirality check to
+// pick R, t, then `refine_rounds` rounds of Levenberg-Marquardt on the Sampson error of the
+// inliers followed by re-scoring. x0[i] <-> x1[i]. Deterministic (OpenCV's RANSAC has a fixed
+// seed).
 RelativePoseResult estimateRelativePose(const std::vector<Eigen::Vector2d>& x0,
                                         const std::vector<Eigen::Vector2d>& x1, double mean_focal,
                                         const RelativePoseOptions& options);

@@ -5,6 +5,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
+#include "semloc/estimators/essential_five_point.h"
 #include "semloc/estimators/ransac_bound.h"
 #include "semloc/estimators/weighted_absolute_pose.h"
 #include "semloc/util/error.h"
@@ -24,9 +25,9 @@ struct Hypothesis {
 
 // Every essential matrix of OpenCV's five-point solver for one sample of five (with exactly five
 // correspondences findEssentialMat returns all of its solutions, stacked).
-std::vector<Eigen::Matrix3d> fivePointSolutions(const std::vector<Eigen::Vector2d>& x0,
-                                                const std::vector<Eigen::Vector2d>& x1,
-                                                const size_t* idx, double thr) {
+std::vector<Eigen::Matrix3d> openCvFivePoint(const std::vector<Eigen::Vector2d>& x0,
+                                             const std::vector<Eigen::Vector2d>& x1,
+                                             const size_t* idx, double thr) {
   std::vector<cv::Point2d> p0(kSample), p1(kSample);
   for (int k = 0; k < kSample; ++k) {
     p0[k] = {x0[idx[k]].x(), x0[idx[k]].y()};
@@ -45,6 +46,21 @@ std::vector<Eigen::Matrix3d> fivePointSolutions(const std::vector<Eigen::Vector2
     if (e.allFinite()) out.push_back(e);
   }
   return out;
+}
+
+// Every essential matrix of one sample of five: semloc's solver or OpenCV's (options.ransac).
+std::vector<Eigen::Matrix3d> fivePointSolutions(const std::vector<Eigen::Vector2d>& x0,
+                                                const std::vector<Eigen::Vector2d>& x1,
+                                                const size_t* idx, double thr,
+                                                FivePointRansac solver) {
+  if (solver == FivePointRansac::kOpenCv) return openCvFivePoint(x0, x1, idx, thr);
+  Eigen::Vector2d s0[kSample], s1[kSample];
+  for (int k = 0; k < kSample; ++k) {
+    s0[k] = x0[idx[k]];
+    s1[k] = x1[idx[k]];
+  }
+  const EssentialSolutions sols = solveEssentialFivePoint(s0, s1);
+  return {sols.E.begin(), sols.E.begin() + sols.count};
 }
 
 // The correspondences in trust order, and the weight still to come after each position (for
@@ -104,7 +120,7 @@ Hypothesis weightedRansac(const std::vector<Eigen::Vector2d>& x0,
   for (int t = 1; t <= options.max_iterations && t <= needed; ++t) {
     size_t idx[kSample];
     drawProsacSample(rng, order, schedule, t, kSample, idx);
-    for (const Eigen::Matrix3d& E : fivePointSolutions(x0, x1, idx, thr)) {
+    for (const Eigen::Matrix3d& E : fivePointSolutions(x0, x1, idx, thr, options.ransac)) {
       const Hypothesis h = scoreEssential(E, x0, x1, weights, trust, thr, best.score);
       if (h.inliers < 0) continue;
       if (h.score > best.score || (h.score == best.score && h.inliers > best.inliers)) {

@@ -362,6 +362,7 @@ nlohmann::json experimentSettings(const SparseMap& map, const RelposeExperimentO
                       {"pre_pass_budget", options.two_view.pre_pass_budget},
                       {"matcher_ratio", options.two_view.matcher.ratio},
                       {"epipolar_threshold", options.two_view.correct.epipolar_threshold},
+                      {"five_point_ransac", fivePointRansacName(options.two_view.pose.ransac)},
                       {"rotation_only_baseline_m", options.two_view.correct.rotation_only_baseline},
                       {"accurate_rotation_deg", options.two_view.accurate_rotation_deg},
                       {"accurate_heading_deg", options.two_view.accurate_heading_deg},
