@@ -2,11 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
 #include <sstream>
 
 #include "semloc/io/dataset.h"
@@ -113,10 +115,14 @@ TEST(SynthChanges, NoneDiffersFromYear0OnlyByLightingAndNoise) {
   }
 }
 
-TEST(SynthChanges, HeavyChangesExactlyTheListedObjects) {
+// Seeds 1-4: a single seed had hidden that some sessions remove nothing (below).
+void checkHeavyChangesAreListed(uint64_t seed) {
+  SCOPED_TRACE("seed " + std::to_string(seed));
   SynthOptions o = smallSynthOptions({"td_yaw", "iva_kibo_trans", "iva_ARtag"}, 3, 2);
   o.changes = ChangeLevel::kHeavy;
+  o.seed = seed;
   const SynthGenerator gen(o);
+  int sessions_removing = 0;
   const SceneState& y0 = gen.world().year0;
   int changed_seen = 0;
   for (size_t s = 1; s < gen.sessionCount(); ++s) {
@@ -135,7 +141,10 @@ TEST(SynthChanges, HeavyChangesExactlyTheListedObjects) {
     for (const auto& r : q.regions)
       added |= r.change == "label_added" || r.change == "tape_added" || r.change == "paper_added" ||
                r.change == "strapped";
-    EXPECT_TRUE(flipped && moved && added && removed) << q.name;
+    // A removal needs a movable object within 1.6 m of the view: some sessions have none (seed
+    // 3's td_yaw), so removals are asserted over the sessions.
+    EXPECT_TRUE(flipped && moved && added) << q.name;
+    sessions_removing += removed;
     // Objects not listed are untouched.
     for (const SceneObject& o0 : y0.objects) {
       const SceneObject* oq = q.state.find(o0.id);
@@ -167,15 +176,57 @@ TEST(SynthChanges, HeavyChangesExactlyTheListedObjects) {
     EXPECT_GE(differing.size(), 2u) << q.name << ": the changes should be in view";
   }
   EXPECT_GT(changed_seen, 6);
+  EXPECT_GE(sessions_removing, 1);
+}
+
+TEST(SynthChanges, HeavyChangesExactlyTheListedObjects) {
+  for (uint64_t seed = 1; seed <= 4; ++seed) checkHeavyChangesAreListed(seed);
 }
 
 // The changed-pixel ground truth is exact: rendered with the same lighting and noise, a heavy
 // session and year 0 agree bit for bit wherever the mask written for the frame is 0, and every
 // rack-front region listed in changes.json (and in view) renders differently.
-TEST(SynthChanges, ChangedPixelGroundTruthIsExact) {
+// Where each undistorted pixel samples the raw image (the rectification's map).
+cv::Mat rawPositions(const SynthGenerator& gen) {
+  const Camera& g = gen.grayCamera();
+  cv::Mat pos(g.height, g.width, CV_32FC2);
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x) {
+      const Eigen::Vector2d p = gen.rawCamera().normalizedToPixel(g.pixelToNormalized({x, y}));
+      pos.at<cv::Vec2f>(y, x) = {static_cast<float>(p.x()), static_cast<float>(p.y())};
+    }
+  return pos;
+}
+
+// Whether a changed object is within 2 px of (x, y) in the undistorted ids, or within 2 raw
+// pixels of where it samples the raw image: bilinear rectification mixes raw neighbours, and
+// near the border, where rectification stretches the raw image, one raw pixel spans more than
+// two undistorted ones.
+bool nearChanged(const SynthFrame& a, const SynthFrame& b, const cv::Mat& raw_pos,
+                 const std::set<int>& changed, int x, int y) {
+  const auto listed = [&](const cv::Mat& ids, int xx, int yy) {
+    xx = std::clamp(xx, 0, ids.cols - 1);
+    yy = std::clamp(yy, 0, ids.rows - 1);
+    return changed.count(ids.at<uint16_t>(yy, xx)) > 0;
+  };
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx)
+      if (listed(a.ids_gray, x + dx, y + dy) || listed(b.ids_gray, x + dx, y + dy)) return true;
+  const cv::Vec2f p = raw_pos.at<cv::Vec2f>(y, x);
+  const int rx = static_cast<int>(std::floor(p[0])), ry = static_cast<int>(std::floor(p[1]));
+  for (int dy = -2; dy <= 3; ++dy)
+    for (int dx = -2; dx <= 3; ++dx)
+      if (listed(a.ids_raw, rx + dx, ry + dy) || listed(b.ids_raw, rx + dx, ry + dy)) return true;
+  return false;
+}
+
+void checkChangedPixelGroundTruth(uint64_t seed) {
+  SCOPED_TRACE("seed " + std::to_string(seed));
   SynthOptions o = smallSynthOptions({"td_yaw", "iva_kibo_rot"}, 3, 2);
   o.changes = ChangeLevel::kHeavy;
+  o.seed = seed;
   const SynthGenerator gen(o);
+  const cv::Mat raw_pos = rawPositions(gen);
   const SceneState& y0 = gen.world().year0;
   int regions_checked = 0;
   std::set<std::string> kinds;
@@ -194,17 +245,9 @@ TEST(SynthChanges, ChangedPixelGroundTruthIsExact) {
           const bool listed = changed.count(ia) || changed.count(ib);
           const int d = std::abs(a.gray.at<uint8_t>(y, x) - b.gray.at<uint8_t>(y, x));
           if (!listed) {
-            // Unlisted content renders identically (bilinear rectification mixes a pixel with
-            // its raw neighbours, so only pixels away from changed ones are compared).
-            bool near_changed = false;
-            for (int dy = -2; dy <= 2 && !near_changed; ++dy)
-              for (int dx = -2; dx <= 2 && !near_changed; ++dx) {
-                const int yy = std::clamp(y + dy, 0, a.ids_gray.rows - 1);
-                const int xx = std::clamp(x + dx, 0, a.ids_gray.cols - 1);
-                near_changed = changed.count(a.ids_gray.at<uint16_t>(yy, xx)) ||
-                               changed.count(b.ids_gray.at<uint16_t>(yy, xx));
-              }
-            if (!near_changed) {
+            // Unlisted content renders identically (only pixels away from changed ones are
+            // compared: nearChanged).
+            if (!nearChanged(a, b, raw_pos, changed, x, y)) {
               ASSERT_EQ(d, 0) << q.name << " frame " << f << ": unlisted pixel (" << x << ", " << y
                               << ") differs";
             }
@@ -225,6 +268,12 @@ TEST(SynthChanges, ChangedPixelGroundTruthIsExact) {
   }
   EXPECT_GT(regions_checked, 10);
   EXPECT_GE(kinds.size(), 4u);
+}
+
+// Seeds 1-4: seeds 2-4 have changed content at the image border, where the undistorted 2 px
+// window alone was too small.
+TEST(SynthChanges, ChangedPixelGroundTruthIsExact) {
+  for (uint64_t seed = 1; seed <= 4; ++seed) checkChangedPixelGroundTruth(seed);
 }
 
 TEST(SynthDataset, ChangedMasksAreWrittenOnRequest) {
