@@ -47,10 +47,10 @@ void BM_FastestDetOneCore(benchmark::State& state) {
 }
 BENCHMARK(BM_FastestDetOneCore)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
-// The ISS detector semloc trains (models/iss_detector_320x224.onnx) on a 640x480 image.
+// The ISS detector semloc trains (models/iss_detector_416x288.onnx) on a 640x480 image.
 void BM_IssDetectorOneCore(benchmark::State& state) {
   DetectorOptions o;
-  o.model = fs::path(SEMLOC_SOURCE_DIR) / "models" / "iss_detector_320x224.onnx";
+  o.model = fs::path(SEMLOC_SOURCE_DIR) / "models" / "iss_detector_416x288.onnx";
   if (!fs::exists(o.model)) return state.SkipWithError("ISS detector not found");
   cv::setNumThreads(1);
   Detector d(o);

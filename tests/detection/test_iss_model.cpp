@@ -1,4 +1,4 @@
-// The ISS detector semloc ships (models/iss_detector_320x224.onnx, trained by
+// The ISS detector semloc ships (models/iss_detector_416x288.onnx, trained by
 // training/iss_detector): it loads with its card, through the generic single-stage-rows decoder,
 // and finds correct boxes on frames of a synthetic seed it was not trained on.
 #include <gtest/gtest.h>
@@ -20,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path issModel() { return test::sourceRoot() / "models" / "iss_detector_320x224.onnx"; }
+fs::path issModel() { return test::sourceRoot() / "models" / "iss_detector_416x288.onnx"; }
 
 // Boxes of `est` that match an unmatched ground-truth box of the same class at IoU >= 0.5.
 int correctBoxes(const std::vector<Detection>& est, const std::vector<Detection>& gt) {

@@ -12,20 +12,22 @@ import numpy as np
 STORE_W, STORE_H = 416, 304
 
 
-def synth_variant(seed):
+def synth_variant(seed, walls="mixed"):
     """The domain randomisation semloc synth offers, chosen by seed: change level (lighting gain,
-    gradient, lights off), wall textures (real crops or procedural panels) and motion blur."""
+    gradient, lights off), wall textures and motion blur. walls: "mixed" (crops of the real ISS
+    images, procedural panels on every fourth seed), "procedural" (always) or "real" (never)."""
     changes = ("none", "light", "heavy")[seed % 3]
-    textures = "procedural" if seed % 4 == 3 else None
+    procedural = walls == "procedural" or (walls == "mixed" and seed % 4 == 3)
+    textures = "procedural" if procedural else None
     blur = 3 if seed % 5 == 1 else 1
     return changes, textures, blur
 
 
-def render(semloc, out_dir, seed, frames, map_frames, threads):
+def render(semloc, out_dir, seed, frames, map_frames, threads, walls="mixed"):
     """One `semloc synth` dataset; skipped when a complete one is there (resume)."""
     if os.path.exists(os.path.join(out_dir, "complete.json")):
         return
-    changes, textures, blur = synth_variant(seed)
+    changes, textures, blur = synth_variant(seed, walls)
     cmd = [semloc, "synth", "--out", out_dir, "--seed", str(seed), "--frames", str(frames),
            "--map-frames", str(map_frames), "--changes", changes, "--motion-blur", str(blur),
            "--stats-frames", "0", "--threads", str(threads)]

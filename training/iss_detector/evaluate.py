@@ -4,7 +4,7 @@ ISS images against data/iss-real-labels, plus how many real images get at least 
 (IoU >= 0.5, same class) at the operating score.
 
     /usr/bin/python3 training/iss_detector/evaluate.py --semloc build/bin/semloc \
-        --model models/iss_detector_320x224.onnx --work WORK
+        --model models/iss_detector_416x288.onnx --work WORK
 """
 
 import argparse

@@ -1,7 +1,7 @@
 """Trains semloc's ISS detector on `semloc synth` renders and exports it for `semloc detect`.
 
     /usr/bin/python3 training/iss_detector/train.py --semloc build/bin/semloc --work WORK \
-        --out models/iss_detector_320x224.onnx
+        --out models/iss_detector_416x288.onnx
 
 Renders the training datasets (seeds 1000 + k, apart from the evaluation seeds), trains with
 checkpoints in WORK/checkpoint.pt (an interrupted run resumes from the last finished epoch),
@@ -30,14 +30,26 @@ def parse_args():
     p.add_argument("--seeds", type=int, default=12, help="training datasets (seeds 1000..)")
     p.add_argument("--frames", type=int, default=3, help="frames per query sequence")
     p.add_argument("--map-frames", type=int, default=40, help="frames of each map survey")
-    p.add_argument("--epochs", type=int, default=8)
+    p.add_argument("--walls", choices=("mixed", "procedural", "real"), default="mixed",
+                   help="wall textures of the renders: real ISS crops with procedural panels on "
+                        "every fourth seed, or one kind only")
+    p.add_argument("--input", default="416x288",
+                   help="network input WxH (multiples of 32; at most 416 wide)")
+    p.add_argument("--epochs", type=int, default=30)
     p.add_argument("--batch", type=int, default=16)
     p.add_argument("--lr", type=float, default=3e-3)
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--seed", type=int, default=7, help="weights and augmentation")
     p.add_argument("--score", type=float, default=0.3,
                    help="the card's default minimum score (the held-out operating point)")
-    return p.parse_args()
+    a = p.parse_args()
+    try:
+        a.width, a.height = (int(v) for v in a.input.lower().split("x"))
+    except ValueError:
+        p.error(f"--input {a.input}: expected WxH, e.g. 320x224")
+    if a.width % 32 or a.height % 32 or not 0 < a.width <= 416 or not 0 < a.height <= 416:
+        p.error(f"--input {a.input}: width and height must be multiples of 32, at most 416")
+    return a
 
 
 def assign(centres, boxes, radius):
@@ -151,7 +163,7 @@ def main():
     t0 = time.time()
     for s in seeds:
         data.render(a.semloc, os.path.join(a.work, f"synth_{s}"), s, a.frames, a.map_frames,
-                    a.threads)
+                    a.threads, a.walls)
     say(f"rendered seeds {seeds[0]}..{seeds[-1]} in {time.time() - t0:.0f} s")
     names, static = data.class_names(os.path.join(a.work, f"synth_{seeds[0]}"))
     samples = []
@@ -159,7 +171,7 @@ def main():
         samples += data.load_dataset(os.path.join(a.work, f"synth_{s}"), names)
     say(f"{len(samples)} images, {sum(len(x[2]) for x in samples)} boxes, classes {names}")
 
-    det = net.IssDetector(len(names))
+    det = net.IssDetector(len(names), a.width, a.height)
     say(f"{net.parameter_count(det)} parameters, input {det.width}x{det.height}")
     opt = torch.optim.AdamW(det.parameters(), lr=a.lr, weight_decay=5e-4)
     steps_per_epoch = len(samples) // a.batch
@@ -201,7 +213,7 @@ def main():
     net.export_onnx(det, tmp)
     os.replace(tmp, a.out)
     meta = {"train_seeds": [seeds[0], seeds[-1]], "frames": a.frames, "map_frames": a.map_frames,
-            "images": len(samples), "epochs": a.epochs, "batch": a.batch, "lr": a.lr,
+            "images": len(samples), "walls": a.walls, "epochs": a.epochs, "batch": a.batch, "lr": a.lr,
             "seed": a.seed, "parameters": net.parameter_count(det), "opset": 11}
     write_card(os.path.splitext(a.out)[0] + ".json", os.path.basename(a.out), det, names, static,
                meta, a.score)

@@ -27,7 +27,7 @@ std::string demoDetectionsLabel(DemoDetections d);
 std::string demoDetectionsFile(DemoDetections d);
 
 // The ISS detector semloc trains (training/iss_detector) and ships in models/.
-inline const char* kIssDetectorModelName = "iss_detector_320x224.onnx";
+inline const char* kIssDetectorModelName = "iss_detector_416x288.onnx";
 
 struct DemoDetectorRun {
   size_t images = 0;
