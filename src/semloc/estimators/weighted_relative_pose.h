@@ -13,12 +13,11 @@ namespace semloc {
 // five-point RANSAC). weights[i] > 0 is the prior that x0[i] <-> x1[i] is right.
 // - Correspondences are sorted by weight (stable) and drawn PROSAC-like (prosacSchedule,
 //   drawProsacSample) from semloc's seeded generator (options.seed).
-// - Each sample of five gives up to ten essential matrices (the five-point solver options.ransac
-// names); each
-//   scores the sum of the weights of its inliers (Sampson error below the threshold, as
-//   estimateRelativePose's RANSAC); scoring visits the correspondences in trust order and stops
-//   once a hypothesis cannot reach the best score. The loop stops at the RANSAC bound of the
-//   best hypothesis's share of inliers (ransacSamplesNeeded).
+// - Each sample of five gives up to ten essential matrices (from the five-point solver that
+//   options.ransac names); each scores the sum of the weights of its inliers (Sampson error below
+//   the threshold, as estimateRelativePose's RANSAC); scoring visits the correspondences in trust
+//   order and stops once a hypothesis cannot reach the best score. The loop stops at the RANSAC
+//   bound of the best hypothesis's share of inliers (ransacSamplesNeeded).
 // - The winner goes through poseFromEssential (cheirality, rotation-only, refinement).
 // With every weight equal this is estimateRelativePose itself (the same result).
 RelativePoseResult estimateRelativePoseWeighted(const std::vector<Eigen::Vector2d>& x0,
