@@ -204,14 +204,7 @@ AbsolutePoseResult estimateAbsolutePose(const std::vector<Eigen::Vector2d>& pixe
   for (int it = 0; it < options.max_iterations && it < needed; ++it) {
     best.iterations = it + 1;
     size_t idx[4];
-    for (int k = 0; k < 4; ++k) {
-      bool fresh;
-      do {
-        idx[k] = rng.below(n);
-        fresh = true;
-        for (int j = 0; j < k; ++j) fresh = fresh && idx[j] != idx[k];
-      } while (!fresh);
-    }
+    drawDistinctSample(rng, n, 4, idx);
     Rigid3 chosen;
     if (!poseFromSample(normalized, pixels, points_world, idx, camera, options.inlier_px, chosen))
       continue;

@@ -155,4 +155,15 @@ EssentialSolutions solveEssentialFivePoint(const Eigen::Vector2d* x0, const Eige
   return out;
 }
 
+EssentialSolutions solveEssentialFivePoint(const std::vector<Eigen::Vector2d>& x0,
+                                           const std::vector<Eigen::Vector2d>& x1,
+                                           const size_t* idx) {
+  Eigen::Vector2d s0[5], s1[5];
+  for (int k = 0; k < 5; ++k) {
+    s0[k] = x0[idx[k]];
+    s1[k] = x1[idx[k]];
+  }
+  return solveEssentialFivePoint(s0, s1);
+}
+
 }  // namespace semloc

@@ -2,6 +2,8 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstddef>
+#include <vector>
 
 namespace semloc {
 
@@ -18,5 +20,10 @@ struct EssentialSolutions {
 // the 10x10 action matrix of multiplication by x give the solutions. x0[i], x1[i]: normalised
 // image coordinates of correspondence i (i < 5). Degenerate samples give count 0.
 EssentialSolutions solveEssentialFivePoint(const Eigen::Vector2d* x0, const Eigen::Vector2d* x1);
+
+// The same for the sample x0[idx[k]] <-> x1[idx[k]], k < 5 (a RANSAC sample).
+EssentialSolutions solveEssentialFivePoint(const std::vector<Eigen::Vector2d>& x0,
+                                           const std::vector<Eigen::Vector2d>& x1,
+                                           const size_t* idx);
 
 }  // namespace semloc

@@ -24,17 +24,6 @@ namespace {
 
 constexpr int kSample = 5;
 
-void drawSample(Random& rng, size_t n, size_t* idx) {
-  for (int k = 0; k < kSample; ++k) {
-    bool fresh;
-    do {
-      idx[k] = rng.uniformIndex(n);
-      fresh = true;
-      for (int j = 0; j < k; ++j) fresh = fresh && idx[j] != idx[k];
-    } while (!fresh);
-  }
-}
-
 // Inliers of E, or -1 as soon as even all the remaining correspondences could not lift the count
 // above `to_beat`.
 int countInliers(const Eigen::Matrix3d& E, const std::vector<Eigen::Vector2d>& x0,
@@ -67,13 +56,8 @@ EssentialRansacResult ransacEssential(const std::vector<Eigen::Vector2d>& x0,
   for (int it = 0; it < options.max_iterations && it < needed; ++it) {
     best.iterations = it + 1;
     size_t idx[kSample];
-    drawSample(rng, n, idx);
-    Eigen::Vector2d s0[kSample], s1[kSample];
-    for (int k = 0; k < kSample; ++k) {
-      s0[k] = x0[idx[k]];
-      s1[k] = x1[idx[k]];
-    }
-    const EssentialSolutions sols = solveEssentialFivePoint(s0, s1);
+    drawDistinctSample(rng, n, kSample, idx);
+    const EssentialSolutions sols = solveEssentialFivePoint(x0, x1, idx);
     for (int s = 0; s < sols.count; ++s) {
       const Eigen::Matrix3d& E = sols.E[static_cast<size_t>(s)];
       const int count =

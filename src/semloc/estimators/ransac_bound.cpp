@@ -5,6 +5,17 @@
 
 namespace semloc {
 
+void drawDistinctSample(Random& rng, size_t n, int size, size_t* idx) {
+  for (int k = 0; k < size; ++k) {
+    bool fresh;
+    do {
+      idx[k] = rng.uniformIndex(n);
+      fresh = true;
+      for (int j = 0; j < k; ++j) fresh = fresh && idx[j] != idx[k];
+    } while (!fresh);
+  }
+}
+
 int ransacSamplesNeeded(double inlier_ratio, int sample_size, double confidence,
                         int max_iterations) {
   double all_inliers = 1;  // inlier_ratio^sample_size, multiplied out as the estimators did

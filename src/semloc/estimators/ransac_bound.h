@@ -1,6 +1,14 @@
 #pragma once
 
+#include <cstddef>
+
+#include "semloc/util/random.h"
+
 namespace semloc {
+
+// A minimal sample: `size` distinct indices in [0, n) (n >= size), each drawn uniformly and
+// redrawn while it repeats an earlier one.
+void drawDistinctSample(Random& rng, size_t n, int size, size_t* idx);
 
 // The RANSAC stopping bound: how many samples of `sample_size` correspondences must be drawn
 // so that one of them is all inliers with probability `confidence`, when a share

@@ -54,12 +54,7 @@ std::vector<Eigen::Matrix3d> fivePointSolutions(const std::vector<Eigen::Vector2
                                                 const size_t* idx, double thr,
                                                 FivePointRansac solver) {
   if (solver == FivePointRansac::kOpenCv) return openCvFivePoint(x0, x1, idx, thr);
-  Eigen::Vector2d s0[kSample], s1[kSample];
-  for (int k = 0; k < kSample; ++k) {
-    s0[k] = x0[idx[k]];
-    s1[k] = x1[idx[k]];
-  }
-  const EssentialSolutions sols = solveEssentialFivePoint(s0, s1);
+  const EssentialSolutions sols = solveEssentialFivePoint(x0, x1, idx);
   return {sols.E.begin(), sols.E.begin() + sols.count};
 }
 
