@@ -7,6 +7,7 @@
 #include "semloc/estimators/relative_pose.h"
 #include "semloc/geometry/pose.h"
 #include "semloc/util/error.h"
+#include "support/random_two_view.h"
 
 namespace semloc {
 namespace {
@@ -16,25 +17,10 @@ struct Views {
   std::vector<Eigen::Vector2d> x0, x1;
 };
 
-// n points at 2-6 m in front of both cameras, a random rotation up to ~17 deg and a unit
-// baseline of 0.5 m.
 Views randomViews(int n, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1, 1);
-  const Eigen::Vector3d axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.3 * u(rng), axis).matrix();
-  const Eigen::Vector3d t = Eigen::Vector3d(u(rng), u(rng), 0.3 * u(rng)).normalized() * 0.5;
-  Views v;
-  v.E_true = essentialFromPose(R, t).normalized();
-  while (static_cast<int>(v.x0.size()) < n) {
-    const double depth = 4 + 2 * u(rng);
-    const Eigen::Vector3d X0(u(rng) * depth, u(rng) * depth, depth);
-    const Eigen::Vector3d X1 = R * X0 + t;
-    if (X1.z() < 0.5) continue;
-    v.x0.push_back(X0.hnormalized());
-    v.x1.push_back(X1.hnormalized());
-  }
-  return v;
+  test::RandomTwoView s = test::randomTwoView(n, seed);
+  const Eigen::Matrix3d E = essentialFromPose(s.T_c1_c0.linear(), s.T_c1_c0.translation());
+  return {E.normalized(), std::move(s.x0), std::move(s.x1)};
 }
 
 // Distance between essential matrices up to sign.

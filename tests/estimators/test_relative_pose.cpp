@@ -6,38 +6,16 @@
 #include "semloc/evaluation/two_view_metrics.h"
 #include "semloc/geometry/epipolar.h"
 #include "semloc/geometry/pose.h"
+#include "support/random_two_view.h"
 
 namespace semloc {
 namespace {
 
-struct Scene {
-  Rigid3 T_c1_c0;
-  std::vector<Eigen::Vector2d> x0, x1;
-};
-
-// Random points in front of both cameras and a random motion with a real baseline. Points span
-// about the nav_cam's field of view (normalised coordinates within +-1) at 2-6 m.
-Scene randomScene(int n, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1, 1);
-  Scene s;
-  const Eigen::Vector3d axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
-  s.T_c1_c0 = makeRigid(Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * u(rng), axis)),
-                        Eigen::Vector3d(u(rng), u(rng), 0.3 * u(rng)).normalized() * 0.5);
-  while (static_cast<int>(s.x0.size()) < n) {
-    const double depth = 4 + 2 * u(rng);
-    const Eigen::Vector3d X0(u(rng) * depth, u(rng) * depth, depth);
-    const Eigen::Vector3d X1 = s.T_c1_c0 * X0;
-    if (X1.z() < 0.5) continue;
-    s.x0.push_back(X0.hnormalized());
-    s.x1.push_back(X1.hnormalized());
-  }
-  return s;
-}
+using Scene = test::RandomTwoView;
 
 TEST(RelativePose, ExactCorrespondences) {
   for (uint32_t seed = 1; seed <= 10; ++seed) {
-    const Scene s = randomScene(100, seed);
+    const Scene s = test::randomTwoView(100, seed);
     const auto r = estimateRelativePose(s.x0, s.x1, 500.0, {});
     ASSERT_TRUE(r.success) << seed;
     const auto e = relativePoseErrors(r.R, r.t, s.T_c1_c0);
@@ -50,7 +28,7 @@ TEST(RelativePose, ExactCorrespondences) {
 TEST(RelativePose, HalfOutliersAndOnePixelNoise) {
   const double f = 600.0;
   for (uint32_t seed = 1; seed <= 6; ++seed) {
-    Scene s = randomScene(400, seed);
+    Scene s = test::randomTwoView(400, seed);
     std::mt19937 rng(seed + 100);
     std::normal_distribution<double> noise(0, 1.0 / f);
     std::uniform_real_distribution<double> u(-0.5, 0.5);
@@ -68,7 +46,7 @@ TEST(RelativePose, HalfOutliersAndOnePixelNoise) {
 }
 
 TEST(RelativePose, TooFewMatchesGivesNoEstimate) {
-  const Scene s = randomScene(4, 1);
+  const Scene s = test::randomTwoView(4, 1);
   EXPECT_FALSE(estimateRelativePose(s.x0, s.x1, 500.0, {}).success);
 }
 
@@ -77,7 +55,7 @@ TEST(CorrectMatches, KnownPixelErrorsGiveExpectedCounts) {
   // symmetric epipolar distance is then about (d/f)^2 * 2 in normalised units for small
   // rotations, so with f = 30 px per unit: d = 0.1 px -> ~2.2e-5 (correct), d = 1 px -> 2.2e-3
   // (wrong).
-  Scene s = randomScene(100, 5);
+  Scene s = test::randomTwoView(100, 5);
   const Eigen::Matrix3d E = essentialFromPose(s.T_c1_c0.linear(), s.T_c1_c0.translation());
   int expected = 0;
   for (size_t i = 0; i < s.x1.size(); ++i) {
@@ -97,7 +75,7 @@ TEST(CorrectMatches, KnownPixelErrorsGiveExpectedCounts) {
 }
 
 TEST(CorrectMatches, EpipolarDistanceIsScaleInvariantAndZeroOnExactMatches) {
-  const Scene s = randomScene(20, 6);
+  const Scene s = test::randomTwoView(20, 6);
   const Eigen::Matrix3d E = essentialFromPose(s.T_c1_c0.linear(), s.T_c1_c0.translation());
   for (size_t i = 0; i < s.x0.size(); ++i) {
     EXPECT_LT(symmetricEpipolarSq(E, s.x0[i], s.x1[i]), 1e-20);
@@ -151,7 +129,7 @@ TEST(RelativePose, PureRotationFallsBackToRotationOnlyModel) {
   EXPECT_LT(rotationErrorDeg(r.R, R), 0.1);
   EXPECT_GT(r.num_inliers, 200);
   // With a real baseline the fallback stays out of the way.
-  const Scene s = randomScene(100, 3);
+  const Scene s = test::randomTwoView(100, 3);
   EXPECT_FALSE(estimateRelativePose(s.x0, s.x1, 500.0, {}).rotation_only);
 }
 
