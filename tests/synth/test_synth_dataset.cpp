@@ -220,7 +220,8 @@ bool nearChanged(const SynthFrame& a, const SynthFrame& b, const cv::Mat& raw_po
   return false;
 }
 
-void checkChangedPixelGroundTruth(uint64_t seed) {
+// Checks one seed; adds the kinds of change it saw in view to `kinds`.
+void checkChangedPixelGroundTruth(uint64_t seed, std::set<std::string>& kinds) {
   SCOPED_TRACE("seed " + std::to_string(seed));
   SynthOptions o = smallSynthOptions({"td_yaw", "iva_kibo_rot"}, 3, 2);
   o.changes = ChangeLevel::kHeavy;
@@ -229,7 +230,6 @@ void checkChangedPixelGroundTruth(uint64_t seed) {
   const cv::Mat raw_pos = rawPositions(gen);
   const SceneState& y0 = gen.world().year0;
   int regions_checked = 0;
-  std::set<std::string> kinds;
   for (size_t s = 1; s < gen.sessionCount(); ++s) {
     const Session& q = gen.session(s);
     ASSERT_GE(q.regions.size(), 10u) << q.name << ": rack fronts should change when heavy";
@@ -267,13 +267,15 @@ void checkChangedPixelGroundTruth(uint64_t seed) {
     }
   }
   EXPECT_GT(regions_checked, 10);
-  EXPECT_GE(kinds.size(), 4u);
 }
 
 // Seeds 1-4: seeds 2-4 have changed content at the image border, where the undistorted 2 px
-// window alone was too small.
+// window alone was too small. The kinds of change are counted over the four seeds: with most
+// drawers re-drawn (heavy), one seed's six frames may show only three kinds.
 TEST(SynthChanges, ChangedPixelGroundTruthIsExact) {
-  for (uint64_t seed = 1; seed <= 4; ++seed) checkChangedPixelGroundTruth(seed);
+  std::set<std::string> kinds;
+  for (uint64_t seed = 1; seed <= 4; ++seed) checkChangedPixelGroundTruth(seed, kinds);
+  EXPECT_GE(kinds.size(), 5u) << "kinds of change seen in view";
 }
 
 TEST(SynthDataset, ChangedMasksAreWrittenOnRequest) {
@@ -318,7 +320,7 @@ TEST(SynthDataset, SameSeedSameFilesDifferentSeedDifferentScene) {
 }
 
 // The files of a tiny dataset, hashed (FNV-1a over each file's relative path and bytes, in path
-// order) against the value recorded with g++ at generator version 2. The sanitizer builds use
+// order) against the value recorded with g++ at generator version 3. The sanitizer builds use
 // clang, which once drew the random numbers of a call's arguments in another order and rendered
 // another scene from the same seed (issue 19): the output must not depend on the compiler. An
 // intended change of the generator bumps kSynthGeneratorVersion and records the new value here.
@@ -339,8 +341,8 @@ TEST(SynthDataset, FilesDoNotDependOnTheCompiler) {
     add(slurp(tmp / "d" / f));
   }
   EXPECT_GT(files.size(), 10u);
-  EXPECT_EQ(kSynthGeneratorVersion, 2);
-  EXPECT_EQ(h, 0x1f0ab4eac41eb5f2ull) << std::hex << "dataset hash 0x" << h;
+  EXPECT_EQ(kSynthGeneratorVersion, 3);
+  EXPECT_EQ(h, 0xfb34ec0ed13d21c7ull) << std::hex << "dataset hash 0x" << h;
 }
 
 class SynthWritten : public ::testing::Test {

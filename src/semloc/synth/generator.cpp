@@ -63,7 +63,8 @@ struct FrameRecord {
   std::vector<int> visible;
   bool sampled = false;
   int kp = 0, kp_wall = 0, kp_static = 0, kp_changed = 0, kp_rack = 0, wall_px = 0, px = 0;
-  double static_area = 0;                            // share of the gray/ image in static boxes
+  int kp_wall_unchanged = 0;  // on the rack fronts as in year 0 (object id 0)
+  double static_area = 0;     // share of the gray/ image in static boxes
   std::map<std::string, std::pair<int, int>> kinds;  // kind -> (features, pixels)
 };
 
@@ -130,7 +131,8 @@ std::string RealismStats::toText() const {
   if (!query_level.empty())
     s << "  " << query_level << " frames, median share on changed rack fronts / objects  "
       << num(100 * changed_rack_share, 1) << " % / " << num(100 * changed_object_share, 1)
-      << " %  (target heavy >= 35 %, light 10-25 %)\n";
+      << " %  (target heavy >= 35 %, light 10-25 %); on unchanged rack fronts "
+      << num(100 * unchanged_rack_share, 1) << " %\n";
   if (!kind_features_per_mpix.empty()) {
     s << "  features per megapixel by kind     ";
     for (const auto& [k, v] : kind_features_per_mpix) s << " " << k << " " << num(v, 0);
@@ -168,6 +170,7 @@ nlohmann::json RealismStats::toJson() const {
           {"query_level", query_level},
           {"changed_rack_share", changed_rack_share},
           {"changed_object_share", changed_object_share},
+          {"unchanged_rack_share", unchanged_rack_share},
           {"kind_features_per_mpix", kind_features_per_mpix},
           {"look_alike", la}};
 }
@@ -391,6 +394,7 @@ SynthSummary SynthGenerator::write(const fs::path& out,
             const int y = std::clamp(static_cast<int>(std::lround(k.pt.y)), 0, f.gray.rows - 1);
             const int id = f.ids_gray.at<uint16_t>(y, x);
             if (id == 0 || rack_overlay(id)) ++r.kp_wall;  // rack fronts, changed or not
+            if (id == 0) ++r.kp_wall_unchanged;
             if (labelsAt(k.pt, r.gt_gray, static_mask).any()) ++r.kp_static;
             if (rack[job.session].count(id))
               ++r.kp_rack;
@@ -484,7 +488,7 @@ SynthSummary SynthGenerator::write(const fs::path& out,
     long kp = 0, wall = 0, stat = 0;
     double wall_px = 0, obj_px = 0;
     double changed_sum = 0;
-    std::vector<double> rack_shares, object_shares;
+    std::vector<double> rack_shares, object_shares, unchanged_shares;
     std::map<std::string, double> kind_kp, kind_px;
     for (size_t s = 0; s < sessions_.size(); ++s)
       for (const FrameRecord& r : records[s]) {
@@ -502,6 +506,7 @@ SynthSummary SynthGenerator::write(const fs::path& out,
         if (s > 0 && sessions_[s].level != ChangeLevel::kNone && r.kp > 0) {
           rack_shares.push_back(static_cast<double>(r.kp_rack) / r.kp);
           object_shares.push_back(static_cast<double>(r.kp_changed) / r.kp);
+          unchanged_shares.push_back(static_cast<double>(r.kp_wall_unchanged) / r.kp);
         }
         for (const auto& [k, v] : r.kinds) {
           kind_kp[k] += v.first;
@@ -513,6 +518,7 @@ SynthSummary SynthGenerator::write(const fs::path& out,
                          : "";
     st.changed_rack_share = median(rack_shares);
     st.changed_object_share = median(object_shares);
+    st.unchanged_rack_share = median(unchanged_shares);
     for (const auto& [k, px] : kind_px)
       if (px > 20000) st.kind_features_per_mpix[k] = kind_kp[k] / (px * 1e-6);
     st.look_alike = lookAlikeness(*world_, world_->year0, *sift);

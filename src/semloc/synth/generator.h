@@ -47,9 +47,10 @@ struct RealismStats {
   double static_area_share = 0, static_area_share_min_sequence = 0;
   std::string static_area_min_sequence;
   // Sampled query frames of the change level (median): features on changed rack-front regions,
-  // features on changed (moved, added, flipped) objects.
+  // features on changed (moved, added, flipped) objects, features on rack fronts left as in
+  // year 0.
   std::string query_level;
-  double changed_rack_share = 0, changed_object_share = 0;
+  double changed_rack_share = 0, changed_object_share = 0, unchanged_rack_share = 0;
   std::map<std::string, double> kind_features_per_mpix;  // "wall" and each object kind
   std::map<std::string, LookAlike> look_alike;           // static kinds of the year-0 scene
   int moved_object_inliers = 0;  // best homography inlier count on a moved object vs the map

@@ -11,7 +11,7 @@ namespace semloc {
 RackChangeOptions RackChangeOptions::forLevel(ChangeLevel level) {
   RackChangeOptions o;
   if (level == ChangeLevel::kHeavy) {
-    o.cell = 0.6;
+    o.cell = 0.8;
     o.label_removed = 0.35;
     o.cable = 0.6;
     o.label_added = 0.45;
@@ -19,7 +19,7 @@ RackChangeOptions RackChangeOptions::forLevel(ChangeLevel level) {
     o.paper_added = 0.3;
     o.strapped = 0.12;
   } else if (level == ChangeLevel::kLight) {
-    o.cell = 0.16;
+    o.cell = 0.3;
     o.label_removed = 0.12;
     o.cable = 0.15;
     o.label_added = 0.2;

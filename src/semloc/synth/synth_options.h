@@ -11,7 +11,7 @@ namespace semloc {
 // Version of the synthetic scene generator. Bumped on every change to the defaults or to what a
 // given seed renders, so that results on "the default synthetic dataset" stay comparable
 // (docs/DATASET.md lists the history).
-constexpr int kSynthGeneratorVersion = 2;
+constexpr int kSynthGeneratorVersion = 3;
 
 // How much the scene of a query session differs from the year-0 mapping session.
 enum class ChangeLevel { kNone, kLight, kHeavy };

@@ -420,15 +420,85 @@ cv::Mat TextureFactory::lightPanel(SynthRng& rng) const {
   return img;
 }
 
+namespace {
+
+// A filled rectangle with corners rounded to `radius` (the JEM hatchway's shape).
+void fillRoundedRect(cv::Mat& img, const cv::Rect& r, int radius, int grey) {
+  const cv::Scalar c(grey);
+  cv::rectangle(img, cv::Rect(r.x + radius, r.y, r.width - 2 * radius, r.height), c, cv::FILLED);
+  cv::rectangle(img, cv::Rect(r.x, r.y + radius, r.width, r.height - 2 * radius), c, cv::FILLED);
+  for (const cv::Point& p :
+       {cv::Point(r.x + radius, r.y + radius), cv::Point(r.br().x - 1 - radius, r.y + radius),
+        cv::Point(r.x + radius, r.br().y - 1 - radius),
+        cv::Point(r.br().x - 1 - radius, r.br().y - 1 - radius)})
+    cv::circle(img, p, radius, c, cv::FILLED, cv::LINE_AA);
+}
+
+// The next module seen through the open hatch: dim, cluttered, with a lamp and its own hatch.
+void drawFarModule(SynthRng& rng, cv::Mat& img, const cv::Rect& r) {
+  cv::Mat far(r.size(), CV_8U, cv::Scalar(uniformInt(rng, 90, 130)));
+  for (int k = 0; k < 28; ++k) {
+    const int w = uniformInt(rng, 8, far.cols / 3);  // one draw per statement
+    const int h = uniformInt(rng, 8, far.rows / 3);
+    const int x = uniformInt(rng, 0, far.cols - w);
+    const int y = uniformInt(rng, 0, far.rows - h);
+    far(cv::Rect(x, y, w, h)).setTo(cv::Scalar(uniformInt(rng, 40, 220)));
+  }
+  const int cx = far.cols / 2 + uniformInt(rng, -10, 10);
+  const int cy = far.rows / 2 + uniformInt(rng, -10, 10);
+  const int s = far.cols / 4;
+  cv::rectangle(far, cv::Rect(cx - s / 2, cy - s / 2, s, s), cv::Scalar(225), 4, cv::LINE_AA);
+  const int lx = uniformInt(rng, 15, far.cols - 15);  // a lamp
+  const int ly = uniformInt(rng, 10, far.rows / 3);
+  const int lr = uniformInt(rng, 6, 12);
+  cv::circle(far, cv::Point(lx, ly), lr, cv::Scalar(255), cv::FILLED, cv::LINE_AA);
+  cv::GaussianBlur(far, far, cv::Size(0, 0), 1.6);
+  cv::Mat mask(r.size(), CV_8U, cv::Scalar(0));
+  fillRoundedRect(mask, cv::Rect(0, 0, r.width, r.height), r.width / 6, 255);
+  far.copyTo(img(r), mask);
+}
+
+}  // namespace
+
 cv::Mat TextureFactory::hatch(SynthRng& rng) const {
-  cv::Mat img(500, 500, CV_8U, cv::Scalar(uniformInt(rng, 160, 185)));
-  cv::rectangle(img, cv::Rect(0, 0, 500, 500), cv::Scalar(80), 10);
-  cv::circle(img, cv::Point(250, 170), 55, cv::Scalar(60), cv::FILLED, cv::LINE_AA);  // window
-  cv::circle(img, cv::Point(250, 170), 55, cv::Scalar(120), 6, cv::LINE_AA);
-  cv::ellipse(img, cv::Point(232, 150), cv::Size(18, 10), -30, 0, 360, cv::Scalar(150), cv::FILLED,
-              cv::LINE_AA);
-  cv::rectangle(img, cv::Rect(190, 320, 120, 30), cv::Scalar(70), cv::FILLED,
-                cv::LINE_AA);  // handle
+  // An open JEM hatchway, as in the real navigation-camera images: a rounded-square frame with
+  // a dark seal, latches on its lip, the light walls of the vestibule narrowing to the next
+  // module's hatch, and that module seen dimly through it. The scene's generator gives the
+  // base grey and the placard's draws as before; the rest comes from a generator of its own.
+  const int base = uniformInt(rng, 160, 185);
+  SynthRng own(0x4A7C4ULL + static_cast<uint64_t>(base));
+  cv::Mat img(500, 500, CV_8U, cv::Scalar(base));
+  fillRoundedRect(img, cv::Rect(4, 4, 492, 492), 90, uniformInt(own, 45, 70));      // seal
+  fillRoundedRect(img, cv::Rect(26, 26, 448, 448), 72, uniformInt(own, 205, 225));  // lip
+  // The vestibule: lighter at the top, where the module's lamps shine in.
+  cv::Mat tunnel(420, 420, CV_8U);
+  const int top = uniformInt(own, 215, 240);
+  const int bottom = uniformInt(own, 160, 190);
+  for (int y = 0; y < tunnel.rows; ++y)
+    tunnel.row(y).setTo(cv::Scalar(top + (bottom - top) * y / (tunnel.rows - 1)));
+  cv::Mat mask(tunnel.size(), CV_8U, cv::Scalar(0));
+  fillRoundedRect(mask, cv::Rect(0, 0, 420, 420), 62, 255);
+  const cv::Rect inner(40, 40, 420, 420);
+  tunnel.copyTo(img(inner), mask);
+  const int fx = 150 + uniformInt(own, -20, 20);
+  const int fy = 150 + uniformInt(own, -20, 20);
+  const cv::Rect far(fx, fy, 200, 200);
+  for (const auto& [a, b] :
+       {std::pair{inner.tl(), far.tl()},
+        std::pair{cv::Point(inner.br().x, inner.y), cv::Point(far.br().x, far.y)},
+        std::pair{cv::Point(inner.x, inner.br().y), cv::Point(far.x, far.br().y)},
+        std::pair{inner.br(), far.br()}})
+    cv::line(img, a + (b - a) / 5, b, cv::Scalar(bottom - 25), 2, cv::LINE_AA);  // tunnel edges
+  fillRoundedRect(img, far + cv::Size(16, 16) - cv::Point(8, 8), 40, uniformInt(own, 30, 55));
+  drawFarModule(own, img, far);
+  for (int k = 0; k < 12; ++k) {  // latches and bolts on the lip
+    const double a = 2 * M_PI * (k + uniform(own, -0.15, 0.15)) / 12;
+    const cv::Point p(
+        250 + static_cast<int>(222 * std::max(-1.0, std::min(1.0, 1.4 * std::cos(a)))),
+        250 + static_cast<int>(222 * std::max(-1.0, std::min(1.0, 1.4 * std::sin(a)))));
+    cv::rectangle(img, cv::Rect(p.x - 7, p.y - 5, 14, 10), cv::Scalar(uniformInt(own, 40, 90)),
+                  cv::FILLED, cv::LINE_AA);
+  }
   drawLabel(rng, img, cv::Point(160, 400), 14);
   return img;
 }
