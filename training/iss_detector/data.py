@@ -66,12 +66,14 @@ def load_dataset(dataset_dir, names):
     return out
 
 
-def augment(rng, img, boxes, cls, out_w, out_h):
+def augment(rng, img, boxes, cls, out_w, out_h, zoom_in=0.0):
     """Geometric (zoom, shift, flips) and photometric (exposure, gamma, contrast, blur, sensor
-    noise, JPEG) randomisation. Returns a float32 [3, out_h, out_w] image in [0, 1], boxes in
-    output pixels and their classes."""
+    noise, JPEG) randomisation. A share `zoom_in` of the samples is zoomed 1.4-2.6x instead of
+    0.75-1.4x: the real navigation camera sees objects from closer than any synthetic trajectory
+    (the hatch fills most of the real frame). Returns a float32 [3, out_h, out_w] image in
+    [0, 1], boxes in output pixels and their classes."""
     h, w = img.shape
-    zoom = rng.uniform(0.75, 1.4)
+    zoom = rng.uniform(1.4, 2.6) if rng.random() < zoom_in else rng.uniform(0.75, 1.4)
     sx, sy = out_w / w * zoom, out_h / h * zoom
     cx = w / 2 + rng.uniform(-0.2, 0.2) * w
     cy = h / 2 + rng.uniform(-0.2, 0.2) * h

@@ -2,7 +2,7 @@
 
 The exported graph ends in semloc's "single-stage-rows" layout, transposed: [1, 5 + C, N] with
 rows cx, cy, w, h (input pixels), objectness and C class scores (sigmoids), N = (H/8) * (W/8).
-Only operators Debian 12's OpenCV 4.6 dnn reads (Conv, BatchNormalization, Relu, Resize
+Only operators Debian 12's OpenCV 4.6 dnn reads (Conv (also dilated), BatchNormalization, Relu, Resize
 nearest, Concat, Sigmoid, Exp, Add/Mul with constants of the full shape, Reshape).
 """
 
@@ -14,9 +14,10 @@ from torch import nn
 STRIDE = 8
 
 
-def conv(cin, cout, stride=1):
+def conv(cin, cout, stride=1, dilation=1):
     return nn.Sequential(
-        nn.Conv2d(cin, cout, 3, stride, 1, bias=False), nn.BatchNorm2d(cout), nn.ReLU()
+        nn.Conv2d(cin, cout, 3, stride, dilation, dilation=dilation, bias=False),
+        nn.BatchNorm2d(cout), nn.ReLU()
     )
 
 
@@ -28,7 +29,11 @@ class IssDetector(nn.Module):
         self.s4 = nn.Sequential(conv(3, 16, 2), conv(16, 24, 2))
         self.s8 = nn.Sequential(conv(24, 48, 2), conv(48, 48))
         self.s16 = nn.Sequential(conv(48, 64, 2), conv(64, 64))
-        self.s32 = nn.Sequential(conv(64, 96, 2), conv(96, 96))
+        # Two dilated convolutions at stride 32 widen the receptive field from about 220 to about
+        # 600 input pixels, so that an object as large as the frame (a hatch seen from a metre)
+        # is seen whole from its centre cell.
+        self.s32 = nn.Sequential(conv(64, 96, 2), conv(96, 96), conv(96, 96, 1, 2),
+                                 conv(96, 96, 1, 4))
         self.up = nn.Upsample(scale_factor=2, mode="nearest")
         self.n16 = conv(96 + 64, 64)
         self.n8 = conv(64 + 48, 48)

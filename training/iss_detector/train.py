@@ -40,6 +40,8 @@ def parse_args():
     p.add_argument("--lr", type=float, default=3e-3)
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--seed", type=int, default=7, help="weights and augmentation")
+    p.add_argument("--zoom-in", type=float, default=0.25,
+                   help="share of the samples zoomed 1.4-2.6x (objects seen from close up)")
     p.add_argument("--score", type=float, default=0.3,
                    help="the card's default minimum score (the held-out operating point)")
     a = p.parse_args()
@@ -112,12 +114,12 @@ def loss_fn(det, outputs, targets):
     return (5.0 * l_box + l_cls + l_obj) / n, npos
 
 
-def batches(rng, samples, batch, w, h):
+def batches(rng, samples, batch, w, h, zoom_in):
     order = rng.permutation(len(samples))
     for s in range(0, len(order) - batch + 1, batch):
         imgs, targets = [], []
         for j in order[s:s + batch]:
-            img, b, c = data.augment(rng, *samples[j], w, h)
+            img, b, c = data.augment(rng, *samples[j], w, h, zoom_in)
             imgs.append(img)
             targets.append((torch.from_numpy(b), torch.from_numpy(c)))
         yield torch.from_numpy(np.stack(imgs)), targets
@@ -193,7 +195,7 @@ def main():
         rng = np.random.default_rng([a.seed, epoch])
         torch.manual_seed(a.seed * 1000 + epoch)
         t, tot, k = time.time(), 0.0, 0
-        for x, targets in batches(rng, samples, a.batch, det.width, det.height):
+        for x, targets in batches(rng, samples, a.batch, det.width, det.height, a.zoom_in):
             loss, npos = loss_fn(det, det(x), targets)
             opt.zero_grad()
             loss.backward()
@@ -214,7 +216,7 @@ def main():
     os.replace(tmp, a.out)
     meta = {"train_seeds": [seeds[0], seeds[-1]], "frames": a.frames, "map_frames": a.map_frames,
             "images": len(samples), "walls": a.walls, "epochs": a.epochs, "batch": a.batch, "lr": a.lr,
-            "seed": a.seed, "parameters": net.parameter_count(det), "opset": 11}
+            "seed": a.seed, "zoom_in": a.zoom_in, "parameters": net.parameter_count(det), "opset": 11}
     write_card(os.path.splitext(a.out)[0] + ".json", os.path.basename(a.out), det, names, static,
                meta, a.score)
     say(f"wrote {a.out} and its card in {time.time() - t0:.0f} s in all")
