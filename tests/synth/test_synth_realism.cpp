@@ -33,7 +33,9 @@ TEST(SynthRealism, DefaultSceneStatistics) {
   EXPECT_GT(st.heavy_frames, 0);
   EXPECT_GE(st.changed_share_heavy, 0.15);
   EXPECT_EQ(st.query_level, "heavy");
-  EXPECT_GE(st.changed_rack_share, 0.1);  // the rack fronts change
+  // The rack fronts change: the issue asks >= 35 % on the full default dataset (39.1 %); this
+  // reduced run gives 36.5 %.
+  EXPECT_GE(st.changed_rack_share, 0.3);
   EXPECT_GT(st.kind_features_per_mpix.count("rack_change"), 0u);
   EXPECT_GE(st.moved_object_inliers, 20);
 }
