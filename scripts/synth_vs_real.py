@@ -43,6 +43,8 @@ def largest_hatch_frame(dataset):
                 x0, y0, x1, y1 = b["box"]
                 if (x1 - x0) * (y1 - y0) > best:
                     best, key = (x1 - x0) * (y1 - y0), k
+    if key is None:
+        sys.exit(f"synth_vs_real.py: {dataset}/map_survey: no frame sees a hatch")
     return os.path.join(dataset, "map_survey", key)
 
 

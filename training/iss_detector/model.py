@@ -2,8 +2,8 @@
 
 The exported graph ends in semloc's "single-stage-rows" layout, transposed: [1, 5 + C, N] with
 rows cx, cy, w, h (input pixels), objectness and C class scores (sigmoids), N = (H/8) * (W/8).
-Only operators Debian 12's OpenCV 4.6 dnn reads (Conv (also dilated), BatchNormalization, Relu, Resize
-nearest, Concat, Sigmoid, Exp, Add/Mul with constants of the full shape, Reshape).
+Only operators Debian 12's OpenCV 4.6 dnn reads (Conv (also dilated), BatchNormalization, Relu,
+Resize nearest, Concat, Sigmoid, Exp, Add/Mul with constants of the full shape, Reshape).
 """
 
 import copy

@@ -216,7 +216,8 @@ def main():
     os.replace(tmp, a.out)
     meta = {"train_seeds": [seeds[0], seeds[-1]], "frames": a.frames, "map_frames": a.map_frames,
             "images": len(samples), "walls": a.walls, "epochs": a.epochs, "batch": a.batch, "lr": a.lr,
-            "seed": a.seed, "zoom_in": a.zoom_in, "parameters": net.parameter_count(det), "opset": 11}
+            "seed": a.seed, "zoom_in": a.zoom_in, "parameters": net.parameter_count(det),
+            "opset": 11}
     write_card(os.path.splitext(a.out)[0] + ".json", os.path.basename(a.out), det, names, static,
                meta, a.score)
     say(f"wrote {a.out} and its card in {time.time() - t0:.0f} s in all")

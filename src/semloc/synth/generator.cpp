@@ -63,8 +63,7 @@ struct FrameRecord {
   std::vector<int> visible;
   bool sampled = false;
   int kp = 0, kp_wall = 0, kp_static = 0, kp_changed = 0, kp_rack = 0, wall_px = 0, px = 0;
-  int kp_wall_unchanged = 0;  // on the rack fronts as in year 0 (object id 0)
-  double static_area = 0;     // share of the gray/ image in static boxes
+  double static_area = 0;                            // share of the gray/ image in static boxes
   std::map<std::string, std::pair<int, int>> kinds;  // kind -> (features, pixels)
 };
 
@@ -394,7 +393,6 @@ SynthSummary SynthGenerator::write(const fs::path& out,
             const int y = std::clamp(static_cast<int>(std::lround(k.pt.y)), 0, f.gray.rows - 1);
             const int id = f.ids_gray.at<uint16_t>(y, x);
             if (id == 0 || rack_overlay(id)) ++r.kp_wall;  // rack fronts, changed or not
-            if (id == 0) ++r.kp_wall_unchanged;
             if (labelsAt(k.pt, r.gt_gray, static_mask).any()) ++r.kp_static;
             if (rack[job.session].count(id))
               ++r.kp_rack;
@@ -506,7 +504,9 @@ SynthSummary SynthGenerator::write(const fs::path& out,
         if (s > 0 && sessions_[s].level != ChangeLevel::kNone && r.kp > 0) {
           rack_shares.push_back(static_cast<double>(r.kp_rack) / r.kp);
           object_shares.push_back(static_cast<double>(r.kp_changed) / r.kp);
-          unchanged_shares.push_back(static_cast<double>(r.kp_wall_unchanged) / r.kp);
+          const auto year0 = r.kinds.find("wall");  // rack fronts as in year 0
+          unchanged_shares.push_back(
+              year0 == r.kinds.end() ? 0.0 : static_cast<double>(year0->second.first) / r.kp);
         }
         for (const auto& [k, v] : r.kinds) {
           kind_kp[k] += v.first;

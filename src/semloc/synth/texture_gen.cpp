@@ -493,9 +493,8 @@ cv::Mat TextureFactory::hatch(SynthRng& rng) const {
   drawFarModule(own, img, far);
   for (int k = 0; k < 12; ++k) {  // latches and bolts on the lip
     const double a = 2 * M_PI * (k + uniform(own, -0.15, 0.15)) / 12;
-    const cv::Point p(
-        250 + static_cast<int>(222 * std::max(-1.0, std::min(1.0, 1.4 * std::cos(a)))),
-        250 + static_cast<int>(222 * std::max(-1.0, std::min(1.0, 1.4 * std::sin(a)))));
+    const cv::Point p(250 + static_cast<int>(222 * std::clamp(1.4 * std::cos(a), -1.0, 1.0)),
+                      250 + static_cast<int>(222 * std::clamp(1.4 * std::sin(a), -1.0, 1.0)));
     cv::rectangle(img, cv::Rect(p.x - 7, p.y - 5, 14, 10), cv::Scalar(uniformInt(own, 40, 90)),
                   cv::FILLED, cv::LINE_AA);
   }
